@@ -1,0 +1,135 @@
+//! oberon-hub: the CommHub. It accepts processes over TCP, routes their
+//! CMessages by broadcast and point to point through per-process filters,
+//! manages joins and leaves, and publishes its own status.
+//!
+//! One router task owns all routing state (`router.rs`); link tasks only
+//! read frames and write queues (`link.rs`). The hub decodes headers only
+//! and forwards frame bytes unchanged. It must not decode payloads.
+
+mod link;
+mod queue;
+mod router;
+mod status;
+pub mod table;
+
+pub use queue::{Batch, LinkQueue};
+pub use status::{Counters, RateWindow, Rates};
+
+use std::future::Future;
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::time::Duration;
+
+use oberon_protocol::DEFAULT_MAX_FRAME;
+use tokio::net::TcpListener;
+use tokio::sync::mpsc;
+
+/// How the hub runs.
+#[derive(Debug, Clone)]
+pub struct HubConfig {
+    pub listen: String,
+    /// Required of every client when set; required to be set for any
+    /// non-loopback listen address.
+    pub token: Option<String>,
+    pub max_frame: usize,
+    /// A link silent for this long is dead.
+    pub ping_timeout: Duration,
+    /// Upper bounds on the queue a client may ask for.
+    pub max_queue_frames: u32,
+    pub max_queue_bytes: u64,
+}
+
+impl Default for HubConfig {
+    fn default() -> HubConfig {
+        HubConfig {
+            listen: oberon_protocol::DEFAULT_HUB.to_owned(),
+            token: None,
+            max_frame: DEFAULT_MAX_FRAME,
+            ping_timeout: Duration::from_secs(5),
+            max_queue_frames: 1 << 22,
+            max_queue_bytes: 1 << 30,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum HubError {
+    #[error("commhub: cannot listen on {addr}: {source}")]
+    Bind {
+        addr: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("commhub: refusing to listen on non-loopback {addr} without a token (give --token-file)")]
+    TokenRequired { addr: String },
+}
+
+/// A hub bound to its address, not yet serving.
+#[derive(Debug)]
+pub struct Hub {
+    listener: TcpListener,
+    config: Arc<HubConfig>,
+    local_addr: SocketAddr,
+}
+
+impl Hub {
+    pub async fn bind(config: HubConfig) -> Result<Hub, HubError> {
+        let bind_err = |source| HubError::Bind {
+            addr: config.listen.clone(),
+            source,
+        };
+        let addrs: Vec<SocketAddr> = tokio::net::lookup_host(&config.listen)
+            .await
+            .map_err(bind_err)?
+            .collect();
+        if config.token.is_none() && addrs.iter().any(|a| !a.ip().is_loopback()) {
+            return Err(HubError::TokenRequired {
+                addr: config.listen.clone(),
+            });
+        }
+        let listener = TcpListener::bind(&addrs[..]).await.map_err(bind_err)?;
+        let local_addr = listener.local_addr().map_err(bind_err)?;
+        Ok(Hub {
+            listener,
+            config: Arc::new(config),
+            local_addr,
+        })
+    }
+
+    pub fn local_addr(&self) -> SocketAddr {
+        self.local_addr
+    }
+
+    /// Serves until `shutdown` completes; then every link is closed.
+    pub async fn run(self, shutdown: impl Future<Output = ()>) {
+        let (events_tx, events_rx) = mpsc::channel(1024);
+        let router = router::Router::new(self.local_addr.to_string());
+        let router = router.run(events_rx, shutdown);
+        let accept = async {
+            loop {
+                match self.listener.accept().await {
+                    Ok((stream, _)) => {
+                        tokio::spawn(link::serve(stream, self.config.clone(), events_tx.clone()));
+                    }
+                    Err(e) => {
+                        // Out of descriptors and the like: wait, don't spin.
+                        tracing::warn!("accept failed: {e}");
+                        tokio::time::sleep(Duration::from_millis(100)).await;
+                    }
+                }
+            }
+        };
+        tokio::select! {
+            _ = router => {}
+            _ = accept => {}
+        }
+    }
+}
+
+/// Binds and serves: `run(config, shutdown)` as every process exposes it.
+pub async fn run(config: HubConfig, shutdown: impl Future<Output = ()>) -> Result<(), HubError> {
+    let hub = Hub::bind(config).await?;
+    tracing::info!(listen = %hub.local_addr(), "commhub listening");
+    hub.run(shutdown).await;
+    Ok(())
+}

@@ -1,0 +1,264 @@
+//! One client connection: handshake, then a reader that batches frames to
+//! the router and a writer that drains the link's queue.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use bytes::BytesMut;
+use oberon_protocol::control::{Control, HandshakeError, Hello, HelloReply, RefuseReason};
+use oberon_protocol::frame::{split_frame, Frame};
+use oberon_protocol::names::{is_process_name, HUB_SOURCE};
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
+use tokio::net::TcpStream;
+use tokio::sync::{mpsc, oneshot};
+
+use crate::queue::{Batch, LinkQueue};
+use crate::router::Event;
+use crate::table::LinkId;
+use crate::HubConfig;
+
+/// Frames of at least this size are written straight from their buffer.
+const DIRECT_WRITE: usize = 16 * 1024;
+/// Small frames are coalesced into writes of about this size.
+const COALESCE: usize = 256 * 1024;
+const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(5);
+
+pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mpsc::Sender<Event>) {
+    let address = stream
+        .peer_addr()
+        .map(|a| a.to_string())
+        .unwrap_or_else(|_| "?".into());
+    if let Err(e) = stream.set_nodelay(true) {
+        tracing::warn!(%address, "cannot set TCP_NODELAY: {e}");
+    }
+    let (mut read_half, mut write_half) = stream.into_split();
+    let mut buf = BytesMut::with_capacity(64 * 1024);
+    let hello = match tokio::time::timeout(HANDSHAKE_TIMEOUT, read_hello(&mut read_half, &mut buf, &config)).await {
+        Ok(Ok(hello)) => hello,
+        Ok(Err((reason, message))) => {
+            tracing::warn!(%address, "refused: {message}");
+            return refuse(&mut write_half, reason, message).await;
+        }
+        Err(_) => {
+            tracing::warn!(%address, "no hello within {} s", HANDSHAKE_TIMEOUT.as_secs());
+            return;
+        }
+    };
+    if let Err((reason, message)) = check_hello(&hello, &config) {
+        tracing::warn!(%address, process = %hello.name, "refused: {message}");
+        return refuse(&mut write_half, reason, message).await;
+    }
+    let name = hello.name.clone();
+    let queue = Arc::new(LinkQueue::new(
+        hello.queue_frames.min(config.max_queue_frames) as usize,
+        hello.queue_bytes.min(config.max_queue_bytes) as usize,
+        hello.overflow,
+    ));
+    let (reply_tx, reply_rx) = oneshot::channel();
+    let join = Event::Join {
+        hello,
+        address: address.clone(),
+        queue: queue.clone(),
+        reply: reply_tx,
+    };
+    if events.send(join).await.is_err() {
+        return;
+    }
+    let link = match reply_rx.await {
+        Ok(Ok(link)) => link,
+        Ok(Err((reason, message))) => {
+            tracing::warn!(%address, process = %name, "refused: {message}");
+            return refuse(&mut write_half, reason, message).await;
+        }
+        Err(_) => return,
+    };
+    let welcome = HelloReply::Welcome {
+        hub_version: env!("CARGO_PKG_VERSION").to_owned(),
+        max_frame: config.max_frame as u32,
+        ping_interval_ms: crate::router::TICK.as_millis() as u32,
+    };
+    let mut out = BytesMut::new();
+    let written = match welcome.encode(&mut out) {
+        Ok(()) => write_half.write_all(&out).await.map_err(|e| e.to_string()),
+        Err(e) => Err(e.to_string()),
+    };
+    let (reason, incident) = match written {
+        Err(e) => (format!("cannot send welcome: {e}"), false),
+        Ok(()) => {
+            tokio::select! {
+                r = read_loop(link, read_half, buf, &config, &events) => r,
+                r = write_loop(&queue, write_half) => (r, false),
+            }
+        }
+    };
+    queue.close(&reason);
+    let _ = events
+        .send(Event::Leave {
+            link,
+            reason,
+            incident,
+        })
+        .await;
+}
+
+async fn refuse(write_half: &mut OwnedWriteHalf, reason: RefuseReason, message: String) {
+    let mut out = BytesMut::new();
+    if (HelloReply::Refused { reason, message }).encode(&mut out).is_ok() {
+        let _ = write_half.write_all(&out).await;
+    }
+    let _ = write_half.shutdown().await;
+}
+
+type Refusal = (RefuseReason, String);
+
+async fn read_hello(
+    read_half: &mut OwnedReadHalf,
+    buf: &mut BytesMut,
+    config: &HubConfig,
+) -> Result<Hello, Refusal> {
+    let frame = loop {
+        match split_frame(buf, config.max_frame) {
+            Ok(Some(frame)) => break frame,
+            Ok(None) => {}
+            Err(e) => return Err((RefuseReason::BadHello, format!("bad hello frame: {e}"))),
+        }
+        match read_half.read_buf(buf).await {
+            Ok(0) => return Err((RefuseReason::BadHello, "closed before hello".into())),
+            Ok(_) => {}
+            Err(e) => return Err((RefuseReason::BadHello, format!("read failed before hello: {e}"))),
+        }
+    };
+    Hello::decode(&frame).map_err(|e| match e {
+        HandshakeError::Version { peer, ours } => (
+            RefuseReason::ProtocolMismatch {
+                client: peer,
+                hub: ours,
+            },
+            if peer > ours {
+                format!("the client speaks protocol {peer}, this hub {ours}: upgrade the hub")
+            } else {
+                format!("the client speaks protocol {peer}, this hub {ours}: upgrade the client")
+            },
+        ),
+        other => (RefuseReason::BadHello, format!("bad hello: {other}")),
+    })
+}
+
+fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refusal> {
+    if let Some(expected) = &config.token {
+        let given = hello.token.as_deref().unwrap_or("");
+        if !constant_time_eq(given.as_bytes(), expected.as_bytes()) {
+            return Err((RefuseReason::AuthFailed, "authentication failed: wrong or missing token".into()));
+        }
+    }
+    if !is_process_name(&hello.name) || hello.name == HUB_SOURCE {
+        return Err((
+            RefuseReason::BadName,
+            format!(
+                "bad process name {:?}: must be [a-z0-9_-]{{1,32}} and not {HUB_SOURCE:?}",
+                hello.name
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+}
+
+/// Reads and batches frames for the router. Returns why the link ended and
+/// whether it was a protocol error.
+async fn read_loop(
+    link: LinkId,
+    mut read_half: OwnedReadHalf,
+    mut buf: BytesMut,
+    config: &HubConfig,
+    events: &mpsc::Sender<Event>,
+) -> (String, bool) {
+    loop {
+        let mut frames: Vec<Frame> = Vec::new();
+        let mut violation = None;
+        loop {
+            match split_frame(&mut buf, config.max_frame) {
+                Ok(Some(frame)) => frames.push(frame),
+                Ok(None) => break,
+                Err(e) => {
+                    violation = Some(format!("malformed frame: {e}"));
+                    break;
+                }
+            }
+        }
+        if !frames.is_empty() && events.send(Event::Frames { link, frames }).await.is_err() {
+            return ("hub shutting down".into(), false);
+        }
+        if let Some(reason) = violation {
+            return (reason, true);
+        }
+        if buf.capacity() - buf.len() < 4096 {
+            buf.reserve(64 * 1024);
+        }
+        match tokio::time::timeout(config.ping_timeout, read_half.read_buf(&mut buf)).await {
+            Ok(Ok(0)) => return ("closed by peer".into(), false),
+            Ok(Ok(_)) => {}
+            Ok(Err(e)) => return (format!("read failed: {e}"), false),
+            Err(_) => {
+                return (
+                    format!(
+                        "no frame for {:.1} s (ping timeout)",
+                        config.ping_timeout.as_secs_f64()
+                    ),
+                    false,
+                )
+            }
+        }
+    }
+}
+
+async fn write_loop(queue: &LinkQueue, mut write_half: OwnedWriteHalf) -> String {
+    let mut batch = Batch::default();
+    let mut out = BytesMut::with_capacity(COALESCE);
+    loop {
+        if let Err(reason) = queue.take(&mut batch).await {
+            let _ = write_half.shutdown().await;
+            return reason;
+        }
+        if batch.dropped > 0 {
+            // The gap comes before the frames that survived it.
+            let _ = (Control::Dropped { count: batch.dropped }).encode(&mut out);
+        }
+        for frame in batch.frames.drain(..) {
+            let result = if frame.len() >= DIRECT_WRITE {
+                match flush(&mut write_half, &mut out).await {
+                    Ok(()) => write_half.write_all(&frame).await,
+                    Err(e) => Err(e),
+                }
+            } else {
+                out.extend_from_slice(&frame);
+                if out.len() >= COALESCE {
+                    flush(&mut write_half, &mut out).await
+                } else {
+                    Ok(())
+                }
+            };
+            if let Err(e) = result {
+                return format!("write failed: {e}");
+            }
+        }
+        if let Err(e) = flush(&mut write_half, &mut out).await {
+            return format!("write failed: {e}");
+        }
+    }
+}
+
+async fn flush(write_half: &mut OwnedWriteHalf, out: &mut BytesMut) -> std::io::Result<()> {
+    if !out.is_empty() {
+        write_half.write_all(out).await?;
+        out.clear();
+    }
+    Ok(())
+}

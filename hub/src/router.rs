@@ -1,0 +1,419 @@
+//! The router: one task that owns every routing table and counter. Link
+//! tasks send it events and drain the queues it fills; nothing here locks
+//! routing state or waits on a receiver.
+
+use std::collections::{HashMap, VecDeque};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use bytes::BytesMut;
+use oberon_protocol::control::{Control, Hello, RefuseReason};
+use oberon_protocol::frame::{self, Frame};
+use oberon_protocol::glob::is_valid_glob;
+use oberon_protocol::names::HUB_SOURCE;
+use oberon_protocol::payloads::{
+    HubProcessJoined, HubProcessLeft, HubStatus, LinkIncident, ProcessStatus, SubscriptionInfo,
+    HUB_PROCESS_JOINED, HUB_PROCESS_LEFT, HUB_STATUS,
+};
+use oberon_protocol::{now_ns, HeaderRef, Payload, Topic};
+use tokio::sync::{mpsc, oneshot};
+
+use crate::queue::LinkQueue;
+use crate::status::{Counters, RateWindow};
+use crate::table::{Filter, LinkId, RoutingTable};
+
+/// What link tasks tell the router.
+#[derive(Debug)]
+pub(crate) enum Event {
+    Join {
+        hello: Hello,
+        address: String,
+        queue: Arc<LinkQueue>,
+        reply: oneshot::Sender<Result<LinkId, (RefuseReason, String)>>,
+    },
+    Frames {
+        link: LinkId,
+        frames: Vec<Frame>,
+    },
+    Leave {
+        link: LinkId,
+        reason: String,
+        /// A protocol error, kept in the status window's incidents.
+        incident: bool,
+    },
+}
+
+#[derive(Debug)]
+struct LinkState {
+    name: String,
+    address: String,
+    version: String,
+    since: u64,
+    replay: bool,
+    queue: Arc<LinkQueue>,
+    counters: Counters,
+    window: RateWindow,
+}
+
+const INCIDENTS_KEPT: usize = 16;
+/// How often the hub pings every link and publishes HUB_STATUS.
+pub(crate) const TICK: Duration = Duration::from_secs(1);
+
+#[derive(Debug)]
+pub(crate) struct Router {
+    links: HashMap<LinkId, LinkState>,
+    by_name: HashMap<String, LinkId>,
+    table: RoutingTable,
+    next_link: LinkId,
+    seq: u64,
+    frames_routed: u64,
+    incidents: VecDeque<LinkIncident>,
+    started: u64,
+    listen: String,
+    scratch: BytesMut,
+}
+
+impl Router {
+    pub(crate) fn new(listen: String) -> Router {
+        Router {
+            links: HashMap::new(),
+            by_name: HashMap::new(),
+            table: RoutingTable::new(),
+            next_link: 1,
+            seq: 0,
+            frames_routed: 0,
+            incidents: VecDeque::new(),
+            started: now_ns(),
+            listen,
+            scratch: BytesMut::new(),
+        }
+    }
+
+    pub(crate) async fn run(
+        mut self,
+        mut events: mpsc::Receiver<Event>,
+        shutdown: impl std::future::Future<Output = ()>,
+    ) {
+        let mut tick = tokio::time::interval(TICK);
+        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+        let mut batch = Vec::with_capacity(64);
+        tokio::pin!(shutdown);
+        loop {
+            tokio::select! {
+                n = events.recv_many(&mut batch, 64) => {
+                    if n == 0 {
+                        break;
+                    }
+                    for event in batch.drain(..) {
+                        self.handle(event);
+                    }
+                }
+                _ = tick.tick() => self.tick(),
+                _ = &mut shutdown => break,
+            }
+        }
+        for link in self.links.values() {
+            link.queue.close("hub shutting down");
+        }
+    }
+
+    fn handle(&mut self, event: Event) {
+        match event {
+            Event::Join {
+                hello,
+                address,
+                queue,
+                reply,
+            } => {
+                let _ = reply.send(self.join(hello, address, queue));
+            }
+            Event::Frames { link, frames } => {
+                for frame in frames {
+                    if !self.links.contains_key(&link) {
+                        break;
+                    }
+                    if frame.is_control() {
+                        self.control(link, &frame);
+                    } else {
+                        self.route(link, frame);
+                    }
+                }
+            }
+            Event::Leave {
+                link,
+                reason,
+                incident,
+            } => self.close_link(link, &reason, incident),
+        }
+    }
+
+    fn join(
+        &mut self,
+        hello: Hello,
+        address: String,
+        queue: Arc<LinkQueue>,
+    ) -> Result<LinkId, (RefuseReason, String)> {
+        if let Some(existing) = self.by_name.get(&hello.name).and_then(|id| self.links.get(id)) {
+            return Err((
+                RefuseReason::NameInUse,
+                format!(
+                    "a process named {:?} is already connected from {}",
+                    hello.name, existing.address
+                ),
+            ));
+        }
+        let id = self.next_link;
+        self.next_link += 1;
+        let since = now_ns();
+        let joined = HubProcessJoined {
+            name: hello.name.clone(),
+            address: address.clone(),
+            version: hello.version.clone(),
+            since,
+            replay: hello.replay,
+        };
+        tracing::info!(process = %hello.name, %address, replay = hello.replay, "joined");
+        self.by_name.insert(hello.name.clone(), id);
+        self.links.insert(
+            id,
+            LinkState {
+                name: hello.name,
+                address,
+                version: hello.version,
+                since,
+                replay: hello.replay,
+                queue,
+                counters: Counters::default(),
+                window: RateWindow::default(),
+            },
+        );
+        self.publish(&HUB_PROCESS_JOINED, None, &joined);
+        Ok(id)
+    }
+
+    fn close_link(&mut self, link: LinkId, reason: &str, incident: bool) {
+        let Some(state) = self.links.remove(&link) else {
+            return;
+        };
+        self.by_name.remove(&state.name);
+        self.table.remove_link(link);
+        state.queue.close(reason);
+        if incident {
+            tracing::warn!(process = %state.name, address = %state.address, "link closed: {reason}");
+            if self.incidents.len() == INCIDENTS_KEPT {
+                self.incidents.pop_front();
+            }
+            self.incidents.push_back(LinkIncident {
+                at: now_ns(),
+                process: state.name.clone(),
+                address: state.address.clone(),
+                reason: reason.to_owned(),
+            });
+        } else {
+            tracing::info!(process = %state.name, address = %state.address, "left: {reason}");
+        }
+        let left = HubProcessLeft {
+            name: state.name,
+            address: state.address,
+            reason: reason.to_owned(),
+        };
+        self.publish(&HUB_PROCESS_LEFT, None, &left);
+    }
+
+    fn deliver(&mut self, to: LinkId, frame: &Frame) {
+        if let Some(link) = self.links.get_mut(&to) {
+            link.queue.push(frame.as_bytes().clone());
+            link.counters.msgs_out += 1;
+            link.counters.bytes_out += frame.wire_len() as u64;
+        }
+    }
+
+    fn delivery_error(&mut self, to: LinkId, seq: u64, dest: &str, reason: String) {
+        if let Some(link) = self.links.get(&to) {
+            self.scratch.clear();
+            let control = Control::DeliveryError {
+                seq,
+                dest: dest.to_owned(),
+                reason,
+            };
+            if control.encode(&mut self.scratch).is_ok() {
+                link.queue.push(self.scratch.split().freeze());
+            }
+        }
+    }
+
+    fn push_control(&mut self, to: LinkId, control: &Control) {
+        if let Some(link) = self.links.get(&to) {
+            self.scratch.clear();
+            if control.encode(&mut self.scratch).is_ok() {
+                link.queue.push(self.scratch.split().freeze());
+            }
+        }
+    }
+
+    /// The per-frame path: decode the header in place, check it, fan out
+    /// one shared buffer.
+    fn route(&mut self, from: LinkId, frame: Frame) {
+        let header = match frame.header() {
+            Ok(h) => h,
+            Err(e) => return self.close_link(from, &format!("malformed header: {e}"), true),
+        };
+        if let Err(e) = header.validate() {
+            return self.close_link(from, &format!("malformed header: {e}"), true);
+        }
+        let Some(sender) = self.links.get_mut(&from) else {
+            return;
+        };
+        sender.counters.msgs_in += 1;
+        sender.counters.bytes_in += frame.wire_len() as u64;
+        if header.source != sender.name && (!sender.replay || header.source == HUB_SOURCE) {
+            let reason = format!(
+                "{} may not send {} as {:?}: only a replay connection sends under other names",
+                sender.name, header.name, header.source
+            );
+            let dest = header.dest.unwrap_or("*").to_owned();
+            return self.delivery_error(from, header.seq, &dest, reason);
+        }
+        self.frames_routed += 1;
+        match header.dest {
+            Some(dest) => match self.by_name.get(dest) {
+                Some(&to) => self.deliver(to, &frame),
+                None => {
+                    let reason = format!("no process named {dest:?} is connected");
+                    let (seq, dest) = (header.seq, dest.to_owned());
+                    self.delivery_error(from, seq, &dest, reason);
+                }
+            },
+            None => {
+                let receivers = self.table.receivers(header.name, header.source);
+                for &to in receivers.iter() {
+                    if to != from {
+                        self.deliver(to, &frame);
+                    }
+                }
+            }
+        }
+    }
+
+    fn control(&mut self, from: LinkId, frame: &Frame) {
+        let control = match Control::decode(frame) {
+            Ok(c) => c,
+            Err(e) => return self.close_link(from, &format!("malformed control frame: {e}"), true),
+        };
+        match control {
+            Control::Subscribe { id, name, source } => {
+                if !is_valid_glob(&name) || !is_valid_glob(&source) {
+                    let reason = format!("bad filter {name:?} from {source:?}");
+                    return self.delivery_error(from, 0, HUB_SOURCE, reason);
+                }
+                self.table.subscribe(from, Filter { id, name, source });
+            }
+            Control::Unsubscribe { id } => self.table.unsubscribe(from, id),
+            Control::StatusRequest => {
+                if let Some(name) = self.links.get(&from).map(|l| l.name.clone()) {
+                    let status = self.status();
+                    self.publish(&HUB_STATUS, Some(&name), &status);
+                }
+            }
+            Control::Ping { nonce } => self.push_control(from, &Control::Pong { nonce }),
+            Control::Pong { .. } => {}
+            other => {
+                let reason = format!("unexpected control frame from a client: {other:?}");
+                self.close_link(from, &reason, true);
+            }
+        }
+    }
+
+    /// Publishes a hub event as source `commhub`.
+    fn publish<T: Payload>(&mut self, topic: &Topic<T>, dest: Option<&str>, value: &T) {
+        let header = HeaderRef {
+            name: topic.name(),
+            source: HUB_SOURCE,
+            dest,
+            seq: self.seq,
+            stamp: now_ns(),
+            schema: T::SCHEMA,
+        };
+        self.seq += 1;
+        let frame = match frame::message_frame(&header, value) {
+            Ok(f) => f,
+            Err(e) => return tracing::error!("cannot encode {}: {e}", topic.name()),
+        };
+        match dest {
+            Some(dest) => {
+                if let Some(&to) = self.by_name.get(dest) {
+                    self.deliver(to, &frame);
+                }
+            }
+            None => {
+                let receivers = self.table.receivers(topic.name(), HUB_SOURCE);
+                for &to in receivers.iter() {
+                    self.deliver(to, &frame);
+                }
+            }
+        }
+    }
+
+    fn tick(&mut self) {
+        let now = Instant::now();
+        let ids: Vec<LinkId> = self.links.keys().copied().collect();
+        for id in ids {
+            if let Some(link) = self.links.get_mut(&id) {
+                link.window.sample(now, link.counters);
+            }
+            self.push_control(id, &Control::Ping { nonce: 0 });
+        }
+        let status = self.status();
+        self.publish(&HUB_STATUS, None, &status);
+    }
+
+    fn status(&self) -> HubStatus {
+        let mut processes: Vec<ProcessStatus> = self
+            .links
+            .iter()
+            .map(|(&id, link)| {
+                let r1 = link.window.rates(1);
+                let r10 = link.window.rates(10);
+                ProcessStatus {
+                    name: link.name.clone(),
+                    address: link.address.clone(),
+                    version: link.version.clone(),
+                    since: link.since,
+                    replay: link.replay,
+                    msgs_in_per_s: r1.msgs_in,
+                    msgs_out_per_s: r1.msgs_out,
+                    bytes_in_per_s: r1.bytes_in,
+                    bytes_out_per_s: r1.bytes_out,
+                    msgs_in_per_s_10s: r10.msgs_in,
+                    msgs_out_per_s_10s: r10.msgs_out,
+                    bytes_in_per_s_10s: r10.bytes_in,
+                    bytes_out_per_s_10s: r10.bytes_out,
+                    msgs_in: link.counters.msgs_in,
+                    msgs_out: link.counters.msgs_out,
+                    drops: link.queue.dropped_total(),
+                    queued_frames: link.queue.len() as u64,
+                    subscriptions: self
+                        .table
+                        .filters(id)
+                        .iter()
+                        .map(|f| SubscriptionInfo {
+                            id: f.id,
+                            name: f.name.clone(),
+                            source: f.source.clone(),
+                        })
+                        .collect(),
+                }
+            })
+            .collect();
+        processes.sort_by(|a, b| a.name.cmp(&b.name));
+        HubStatus {
+            hub_version: env!("CARGO_PKG_VERSION").to_owned(),
+            listen: self.listen.clone(),
+            started: self.started,
+            now: now_ns(),
+            processes,
+            frames_routed: self.frames_routed,
+            recent_incidents: self.incidents.iter().cloned().collect(),
+        }
+    }
+}

@@ -1,0 +1,225 @@
+//! One TCP link to the hub: handshake, then a reader and a writer until it
+//! breaks. The supervisor in `mod.rs` reconnects.
+
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+use std::time::Duration;
+
+use bytes::BytesMut;
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
+use tokio::net::TcpStream;
+
+use super::error::ConnectError;
+use super::{CommsEvent, Inner};
+use crate::control::{Control, Hello, HelloReply};
+use crate::frame::{split_frame, Frame};
+use crate::glob::glob_match;
+
+/// Opens a TCP connection and completes the handshake.
+pub(crate) async fn establish(inner: &Inner) -> Result<TcpStream, ConnectError> {
+    let opts = &inner.opts;
+    let io_err = |source| ConnectError::Io {
+        name: opts.name.clone(),
+        hub: opts.hub.clone(),
+        source,
+    };
+    let timeout = opts.handshake_timeout;
+    let attempt = async {
+        let mut stream = TcpStream::connect(&opts.hub).await.map_err(io_err)?;
+        stream.set_nodelay(true).map_err(io_err)?;
+        let hello = Hello {
+            name: opts.name.clone(),
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            token: opts.token.clone(),
+            replay: opts.replay,
+            queue_frames: opts.queue_frames,
+            queue_bytes: opts.queue_bytes,
+            overflow: opts.overflow,
+        };
+        let mut out = BytesMut::new();
+        hello.encode(&mut out).map_err(|e| ConnectError::Handshake {
+            name: opts.name.clone(),
+            hub: opts.hub.clone(),
+            reason: e.to_string(),
+        })?;
+        stream.write_all(&out).await.map_err(io_err)?;
+        let frame = read_one_frame(&mut stream, opts.max_frame).await.map_err(|reason| {
+            ConnectError::Handshake {
+                name: opts.name.clone(),
+                hub: opts.hub.clone(),
+                reason,
+            }
+        })?;
+        let reply = HelloReply::decode(&frame).map_err(|e| ConnectError::Handshake {
+            name: opts.name.clone(),
+            hub: opts.hub.clone(),
+            reason: match e {
+                crate::control::HandshakeError::Version { peer, ours } if peer < ours => format!(
+                    "the hub speaks protocol {peer}, this client {ours}: upgrade the hub"
+                ),
+                crate::control::HandshakeError::Version { peer, ours } => format!(
+                    "the hub speaks protocol {peer}, this client {ours}: upgrade this client"
+                ),
+                other => other.to_string(),
+            },
+        })?;
+        match reply {
+            HelloReply::Welcome { .. } => Ok(stream),
+            HelloReply::Refused { reason, message } => Err(ConnectError::Refused {
+                name: opts.name.clone(),
+                hub: opts.hub.clone(),
+                reason,
+                message,
+            }),
+        }
+    };
+    match tokio::time::timeout(timeout, attempt).await {
+        Ok(result) => result,
+        Err(_) => Err(ConnectError::Timeout {
+            name: opts.name.clone(),
+            hub: opts.hub.clone(),
+            secs: timeout.as_secs(),
+        }),
+    }
+}
+
+/// Reads exactly one frame with no read-ahead past it (handshake only).
+async fn read_one_frame(stream: &mut TcpStream, max: usize) -> Result<Frame, String> {
+    let mut prefix = [0u8; 4];
+    stream
+        .read_exact(&mut prefix)
+        .await
+        .map_err(|e| format!("hub closed during handshake: {e}"))?;
+    let len = u32::from_le_bytes(prefix) as usize;
+    if len > max {
+        return Err(format!("handshake frame of {len} bytes exceeds {max}"));
+    }
+    let mut buf = BytesMut::with_capacity(4 + len);
+    buf.extend_from_slice(&prefix);
+    buf.resize(4 + len, 0);
+    stream
+        .read_exact(&mut buf[4..])
+        .await
+        .map_err(|e| format!("hub closed during handshake: {e}"))?;
+    match split_frame(&mut buf, max) {
+        Ok(Some(frame)) => Ok(frame),
+        Ok(None) => Err("incomplete handshake frame".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// Runs reader and writer until either ends; returns why the link broke.
+pub(crate) async fn run(inner: Arc<Inner>, stream: TcpStream) -> String {
+    let (read_half, write_half) = stream.into_split();
+    tokio::select! {
+        reason = read_loop(&inner, read_half) => reason,
+        reason = write_loop(&inner, write_half) => reason,
+        _ = inner.shutdown_signal() => "closed by this process".into(),
+    }
+}
+
+async fn write_loop(inner: &Inner, mut half: OwnedWriteHalf) -> String {
+    let mut chunk = BytesMut::with_capacity(64 * 1024);
+    loop {
+        if inner.outbox.take(&mut chunk).await.is_err() {
+            let _ = half.shutdown().await;
+            return "closed by this process".into();
+        }
+        if let Err(e) = half.write_all(&chunk).await {
+            return format!("write to hub failed: {e}");
+        }
+        chunk.clear();
+    }
+}
+
+/// A local subscription as the reader sees it.
+#[derive(Debug, Clone)]
+pub(crate) struct Route {
+    pub name: String,
+    pub source: String,
+    pub tx: tokio::sync::mpsc::Sender<Frame>,
+}
+
+async fn read_loop(inner: &Inner, mut half: OwnedReadHalf) -> String {
+    let max = inner.opts.max_frame;
+    let mut buf = BytesMut::with_capacity(64 * 1024);
+    let mut routes: Vec<Route> = Vec::new();
+    let mut routes_version = u64::MAX;
+    loop {
+        loop {
+            let frame = match split_frame(&mut buf, max) {
+                Ok(Some(frame)) => frame,
+                Ok(None) => break,
+                Err(e) => return format!("bad frame from hub: {e}"),
+            };
+            if frame.is_control() {
+                handle_control(inner, &frame);
+                continue;
+            }
+            let version = inner.subs_version.load(Ordering::Acquire);
+            if version != routes_version {
+                routes = inner.routes();
+                routes_version = version;
+            }
+            let Ok(header) = frame.header() else {
+                tracing::warn!(process = %inner.opts.name, "undecodable header from hub, frame skipped");
+                continue;
+            };
+            let direct = header.dest.is_some();
+            for route in &routes {
+                let wanted = glob_match(&route.name, header.name)
+                    && (direct || glob_match(&route.source, header.source));
+                if wanted {
+                    // A full subscription makes us wait: the hub then queues
+                    // for us and drops the oldest, which it counts.
+                    let _ = route.tx.send(frame.clone()).await;
+                }
+            }
+        }
+        if buf.capacity() - buf.len() < 4096 {
+            buf.reserve(64 * 1024);
+        }
+        match tokio::time::timeout(inner.opts.ping_timeout, half.read_buf(&mut buf)).await {
+            Ok(Ok(0)) => return "hub closed the connection".into(),
+            Ok(Ok(_)) => {}
+            Ok(Err(e)) => return format!("read from hub failed: {e}"),
+            Err(_) => {
+                return format!(
+                    "no frame from the hub for {:.1} s (ping timeout)",
+                    inner.opts.ping_timeout.as_secs_f64()
+                )
+            }
+        }
+    }
+}
+
+fn handle_control(inner: &Inner, frame: &Frame) {
+    let control = match Control::decode(frame) {
+        Ok(c) => c,
+        Err(e) => {
+            tracing::warn!(process = %inner.opts.name, "bad control frame from hub: {e}");
+            return;
+        }
+    };
+    match control {
+        Control::Ping { nonce } => inner.push_control(&Control::Pong { nonce }),
+        Control::Pong { nonce } => inner.complete_barrier(nonce),
+        Control::Dropped { count } => {
+            inner.dropped.fetch_add(count, Ordering::Relaxed);
+            let _ = inner.events.send(CommsEvent::Dropped { count });
+        }
+        Control::DeliveryError { seq, dest, reason } => {
+            tracing::debug!(process = %inner.opts.name, seq, %dest, %reason, "delivery error");
+            let _ = inner.events.send(CommsEvent::DeliveryError { seq, dest, reason });
+        }
+        Control::Subscribe { .. } | Control::Unsubscribe { .. } | Control::StatusRequest => {
+            tracing::warn!(process = %inner.opts.name, "unexpected control frame from hub: {control:?}");
+        }
+    }
+}
+
+/// Next reconnect delay: doubling, capped.
+pub(crate) fn next_backoff(current: Duration, max: Duration) -> Duration {
+    (current * 2).min(max)
+}

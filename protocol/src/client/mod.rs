@@ -1,0 +1,427 @@
+//! `Comms`, the thesis's CMessageCommSocket: join the hub in a few lines,
+//! publish, send point to point, subscribe with filters, reconnect by itself.
+//!
+//! ```no_run
+//! # async fn demo() -> Result<(), Box<dyn std::error::Error>> {
+//! use oberon_protocol::{Comms, Options, payloads::{HEADING, Heading}};
+//! let comms = Comms::connect(Options::new("helm", "127.0.0.1:7500")).await?;
+//! let mut headings = comms.subscribe(&HEADING).from("sampler");
+//! comms.publish(&HEADING, &Heading { heading: 0.5, sigma: 0.01 }).await?;
+//! while let Some(msg) = headings.recv().await {
+//!     println!("{:?}", msg?.value);
+//! }
+//! # Ok(()) }
+//! ```
+
+mod error;
+mod link;
+mod options;
+mod outbox;
+mod subscription;
+
+pub use error::{ConnectError, PublishError, RecvError};
+pub use options::{Options, DEFAULT_HUB};
+pub use subscription::{Message, RawMessage, RawSubscription, Subscription};
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use tokio::sync::{broadcast, oneshot, watch};
+
+use crate::control::{Control, RefuseReason};
+use crate::frame::{encode_message, encode_message_raw, Frame};
+use crate::header::{now_ns, HeaderRef};
+use crate::names::{is_message_name, is_process_name};
+use crate::topic::{Payload, Topic};
+use link::Route;
+use outbox::Outbox;
+
+/// Things that happen to the link, for processes that care.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CommsEvent {
+    Connected,
+    Disconnected { reason: String },
+    /// The hub dropped this many frames for us (our queue was full).
+    Dropped { count: u64 },
+    /// A message we sent could not be delivered.
+    DeliveryError { seq: u64, dest: String, reason: String },
+}
+
+#[derive(Debug)]
+struct SubEntry {
+    id: u32,
+    route: Route,
+}
+
+/// State shared by the handle and the background tasks.
+#[derive(Debug)]
+pub(crate) struct Inner {
+    opts: Options,
+    outbox: Outbox,
+    subs: Mutex<Vec<SubEntry>>,
+    subs_version: AtomicU64,
+    next_sub_id: AtomicU32,
+    next_nonce: AtomicU64,
+    barriers: Mutex<HashMap<u64, oneshot::Sender<()>>>,
+    dropped: AtomicU64,
+    events: broadcast::Sender<CommsEvent>,
+    connected: watch::Sender<bool>,
+    shutdown: watch::Sender<bool>,
+}
+
+impl Inner {
+    fn routes(&self) -> Vec<Route> {
+        lock(&self.subs).iter().map(|e| e.route.clone()).collect()
+    }
+
+    fn push_control(&self, control: &Control) {
+        let _ = self.outbox.push_now(|buf, _| control.encode(buf));
+    }
+
+    fn complete_barrier(&self, nonce: u64) {
+        if let Some(tx) = lock(&self.barriers).remove(&nonce) {
+            let _ = tx.send(());
+        }
+    }
+
+    async fn shutdown_signal(&self) {
+        let mut rx = self.shutdown.subscribe();
+        let _ = rx.wait_for(|closed| *closed).await;
+    }
+
+    fn is_shut_down(&self) -> bool {
+        *self.shutdown.borrow()
+    }
+
+    /// Sends a Subscribe for every live subscription (after a reconnect).
+    fn resubscribe(&self) {
+        let subs = lock(&self.subs);
+        for entry in subs.iter() {
+            self.push_control(&Control::Subscribe {
+                id: entry.id,
+                name: entry.route.name.clone(),
+                source: entry.route.source.clone(),
+            });
+        }
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Ends the background tasks when the last handle goes.
+#[derive(Debug)]
+struct Handle {
+    inner: Arc<Inner>,
+}
+
+impl Drop for Handle {
+    fn drop(&mut self) {
+        self.inner.outbox.close();
+        let _ = self.inner.shutdown.send(true);
+    }
+}
+
+/// A process's connection to the CommHub. Cheap to clone.
+#[derive(Debug, Clone)]
+pub struct Comms {
+    handle: Arc<Handle>,
+}
+
+impl Comms {
+    /// Connects and completes the handshake; a refusal is an error naming
+    /// the reason. The link then reconnects by itself if `opts.reconnect`.
+    pub async fn connect(opts: Options) -> Result<Comms, ConnectError> {
+        if !is_process_name(&opts.name) {
+            return Err(ConnectError::BadName(opts.name));
+        }
+        let (events, _) = broadcast::channel(256);
+        let inner = Arc::new(Inner {
+            outbox: Outbox::new(opts.outbox_bytes),
+            opts,
+            subs: Mutex::new(Vec::new()),
+            subs_version: AtomicU64::new(0),
+            next_sub_id: AtomicU32::new(1),
+            next_nonce: AtomicU64::new(1),
+            barriers: Mutex::new(HashMap::new()),
+            dropped: AtomicU64::new(0),
+            events,
+            connected: watch::Sender::new(true),
+            shutdown: watch::Sender::new(false),
+        });
+        let stream = link::establish(&inner).await?;
+        tokio::spawn(supervise(inner.clone(), stream));
+        Ok(Comms {
+            handle: Arc::new(Handle { inner }),
+        })
+    }
+
+    fn inner(&self) -> &Arc<Inner> {
+        &self.handle.inner
+    }
+
+    /// This process's name on the bus.
+    pub fn name(&self) -> &str {
+        &self.inner().opts.name
+    }
+
+    /// Broadcasts `value` to every process whose filters match. Returns its seq.
+    pub async fn publish<T: Payload>(&self, topic: &Topic<T>, value: &T) -> Result<u64, PublishError> {
+        self.send(topic, None, value).await
+    }
+
+    /// Sends `value` to one process, whatever its filters.
+    pub async fn send_to<T: Payload>(
+        &self,
+        dest: &str,
+        topic: &Topic<T>,
+        value: &T,
+    ) -> Result<u64, PublishError> {
+        if !is_process_name(dest) {
+            return Err(PublishError::BadDest {
+                process: self.name().to_owned(),
+                name: topic.name().to_owned(),
+                dest: dest.to_owned(),
+            });
+        }
+        self.send(topic, Some(dest), value).await
+    }
+
+    async fn send<T: Payload>(
+        &self,
+        topic: &Topic<T>,
+        dest: Option<&str>,
+        value: &T,
+    ) -> Result<u64, PublishError> {
+        let inner = self.inner();
+        let source = inner.opts.name.as_str();
+        let result = inner
+            .outbox
+            .push(|buf, seq| {
+                let header = HeaderRef {
+                    name: topic.name(),
+                    source,
+                    dest,
+                    seq,
+                    stamp: now_ns(),
+                    schema: T::SCHEMA,
+                };
+                encode_message(buf, &header, value)
+            })
+            .await;
+        self.finish(topic.name(), result)
+    }
+
+    /// Sends an already-encoded payload under `name` with schema `schema`.
+    pub async fn publish_raw(
+        &self,
+        name: &str,
+        dest: Option<&str>,
+        schema: u32,
+        payload: &[u8],
+    ) -> Result<u64, PublishError> {
+        if !is_message_name(name) {
+            return Err(PublishError::BadName {
+                process: self.name().to_owned(),
+                name: name.to_owned(),
+            });
+        }
+        let inner = self.inner();
+        let source = inner.opts.name.as_str();
+        let result = inner
+            .outbox
+            .push(|buf, seq| {
+                let header = HeaderRef {
+                    name,
+                    source,
+                    dest,
+                    seq,
+                    stamp: now_ns(),
+                    schema,
+                };
+                encode_message_raw(buf, &header, payload)
+            })
+            .await;
+        self.finish(name, result)
+    }
+
+    /// Sends a frame with the header it has (playback: original source,
+    /// seq and payload). Needs a replay connection for foreign sources.
+    pub async fn send_frame(&self, frame: &Frame) -> Result<(), PublishError> {
+        let bytes = frame.as_bytes();
+        let result = self
+            .inner()
+            .outbox
+            .push(|buf, _| {
+                buf.extend_from_slice(bytes);
+                Ok::<(), crate::codec::CodecError>(())
+            })
+            .await;
+        self.finish("frame", result).map(|_| ())
+    }
+
+    /// Sends a frame rebuilt with `header` and the payload bytes.
+    pub async fn send_with_header(&self, header: &HeaderRef<'_>, payload: &[u8]) -> Result<(), PublishError> {
+        let result = self
+            .inner()
+            .outbox
+            .push(|buf, _| encode_message_raw(buf, header, payload))
+            .await;
+        self.finish(header.name, result).map(|_| ())
+    }
+
+    fn finish(
+        &self,
+        name: &str,
+        result: Result<Result<u64, crate::codec::CodecError>, outbox::Closed>,
+    ) -> Result<u64, PublishError> {
+        match result {
+            Ok(Ok(seq)) => Ok(seq),
+            Ok(Err(source)) => Err(PublishError::Encode {
+                process: self.name().to_owned(),
+                name: name.to_owned(),
+                source,
+            }),
+            Err(outbox::Closed) => Err(PublishError::Closed {
+                process: self.name().to_owned(),
+                name: name.to_owned(),
+            }),
+        }
+    }
+
+    /// A typed subscription to `topic`, from any source until `.from(glob)`.
+    pub fn subscribe<T: Payload>(&self, topic: &Topic<T>) -> Subscription<T> {
+        Subscription::new(self.clone(), topic.name().to_owned())
+    }
+
+    /// An untyped subscription by name glob (spy, logger).
+    pub fn subscribe_raw(&self, name_glob: &str) -> RawSubscription {
+        RawSubscription::new(self.clone(), name_glob.to_owned())
+    }
+
+    fn register(&self, name: &str, source: &str) -> (u32, tokio::sync::mpsc::Receiver<Frame>) {
+        let inner = self.inner();
+        let (tx, rx) = tokio::sync::mpsc::channel(inner.opts.subscription_capacity);
+        let id = inner.next_sub_id.fetch_add(1, Ordering::Relaxed);
+        lock(&inner.subs).push(SubEntry {
+            id,
+            route: Route {
+                name: name.to_owned(),
+                source: source.to_owned(),
+                tx,
+            },
+        });
+        inner.subs_version.fetch_add(1, Ordering::AcqRel);
+        inner.push_control(&Control::Subscribe {
+            id,
+            name: name.to_owned(),
+            source: source.to_owned(),
+        });
+        (id, rx)
+    }
+
+    fn unregister(&self, id: u32) {
+        let inner = self.inner();
+        lock(&inner.subs).retain(|e| e.id != id);
+        inner.subs_version.fetch_add(1, Ordering::AcqRel);
+        inner.push_control(&Control::Unsubscribe { id });
+    }
+
+    /// Waits until the hub has handled everything sent before this call
+    /// (subscriptions included): a Ping answered by a Pong.
+    pub async fn barrier(&self, timeout: Duration) -> bool {
+        let inner = self.inner();
+        let nonce = inner.next_nonce.fetch_add(1, Ordering::Relaxed);
+        let (tx, rx) = oneshot::channel();
+        lock(&inner.barriers).insert(nonce, tx);
+        inner.push_control(&Control::Ping { nonce });
+        let answered = matches!(tokio::time::timeout(timeout, rx).await, Ok(Ok(())));
+        lock(&inner.barriers).remove(&nonce);
+        answered
+    }
+
+    /// Asks the hub for a HUB_STATUS addressed to us.
+    pub fn request_status(&self) {
+        self.inner().push_control(&Control::StatusRequest);
+    }
+
+    /// Link events: reconnects, drops, delivery errors.
+    pub fn events(&self) -> broadcast::Receiver<CommsEvent> {
+        self.inner().events.subscribe()
+    }
+
+    /// Frames the hub dropped for us so far.
+    pub fn dropped(&self) -> u64 {
+        self.inner().dropped.load(Ordering::Relaxed)
+    }
+
+    pub fn is_connected(&self) -> bool {
+        *self.inner().connected.borrow()
+    }
+
+    /// Waits until connected (after a reconnect) or the timeout passes.
+    pub async fn wait_connected(&self, timeout: Duration) -> bool {
+        let mut rx = self.inner().connected.subscribe();
+        let connected = tokio::time::timeout(timeout, rx.wait_for(|c| *c)).await;
+        matches!(connected, Ok(Ok(_)))
+    }
+
+    /// Flushes what was sent (a barrier) and closes the link.
+    pub async fn close(self) {
+        self.barrier(Duration::from_secs(2)).await;
+        self.inner().outbox.close();
+        let _ = self.inner().shutdown.send(true);
+    }
+}
+
+/// Keeps the link up: runs it, and on a break reconnects with backoff and
+/// re-subscribes.
+async fn supervise(inner: Arc<Inner>, first: tokio::net::TcpStream) {
+    let mut stream = Some(first);
+    loop {
+        if let Some(s) = stream.take() {
+            inner.connected.send_replace(true);
+            let _ = inner.events.send(CommsEvent::Connected);
+            let reason = link::run(inner.clone(), s).await;
+            inner.connected.send_replace(false);
+            if inner.is_shut_down() {
+                return;
+            }
+            tracing::warn!(process = %inner.opts.name, hub = %inner.opts.hub, "link to hub lost: {reason}");
+            let _ = inner.events.send(CommsEvent::Disconnected { reason });
+            if !inner.opts.reconnect {
+                inner.outbox.close();
+                return;
+            }
+        }
+        let mut delay = inner.opts.backoff_min;
+        loop {
+            tokio::select! {
+                _ = tokio::time::sleep(delay) => {}
+                _ = inner.shutdown_signal() => return,
+            }
+            match link::establish(&inner).await {
+                Ok(s) => {
+                    tracing::info!(process = %inner.opts.name, hub = %inner.opts.hub, "reconnected to hub");
+                    inner.resubscribe();
+                    stream = Some(s);
+                    break;
+                }
+                Err(ConnectError::Refused { reason, message, .. })
+                    if !matches!(reason, RefuseReason::NameInUse) =>
+                {
+                    tracing::error!(process = %inner.opts.name, "hub refused reconnect: {message}");
+                    inner.outbox.close();
+                    return;
+                }
+                Err(e) => {
+                    tracing::debug!(process = %inner.opts.name, "reconnect failed: {e}");
+                    delay = link::next_backoff(delay, inner.opts.backoff_max);
+                }
+            }
+        }
+    }
+}

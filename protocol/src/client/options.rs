@@ -1,0 +1,93 @@
+//! How a process joins the hub.
+
+use std::time::Duration;
+
+use crate::control::Overflow;
+use crate::frame::DEFAULT_MAX_FRAME;
+
+/// The default hub address, as in MOOS's habit of one well-known port.
+pub const DEFAULT_HUB: &str = "127.0.0.1:7500";
+
+/// Connection options; `Options::new(name, hub)` gives sensible defaults.
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub name: String,
+    pub hub: String,
+    pub token: Option<String>,
+    /// Allows sending under other processes' names (playback only).
+    pub replay: bool,
+    /// The receive queue asked of the hub.
+    pub queue_frames: u32,
+    pub queue_bytes: u64,
+    pub overflow: Overflow,
+    /// Reconnect with backoff when the hub goes away.
+    pub reconnect: bool,
+    /// Outgoing bytes buffered before publishers wait.
+    pub outbox_bytes: usize,
+    pub max_frame: usize,
+    /// With no frame from the hub for this long, the link is taken as dead.
+    pub ping_timeout: Duration,
+    pub handshake_timeout: Duration,
+    /// Messages buffered per subscription before the reader waits.
+    pub subscription_capacity: usize,
+    pub backoff_min: Duration,
+    pub backoff_max: Duration,
+}
+
+impl Options {
+    pub fn new(name: impl Into<String>, hub: impl Into<String>) -> Options {
+        Options {
+            name: name.into(),
+            hub: hub.into(),
+            token: None,
+            replay: false,
+            queue_frames: 8192,
+            queue_bytes: 16 * 1024 * 1024,
+            overflow: Overflow::DropOldest,
+            reconnect: true,
+            outbox_bytes: 1024 * 1024,
+            max_frame: DEFAULT_MAX_FRAME,
+            ping_timeout: Duration::from_secs(5),
+            handshake_timeout: Duration::from_secs(5),
+            subscription_capacity: 4096,
+            backoff_min: Duration::from_millis(50),
+            backoff_max: Duration::from_secs(2),
+        }
+    }
+
+    pub fn token(mut self, token: Option<String>) -> Self {
+        self.token = token;
+        self
+    }
+
+    pub fn replay(mut self, replay: bool) -> Self {
+        self.replay = replay;
+        self
+    }
+
+    pub fn queue(mut self, frames: u32, bytes: u64) -> Self {
+        self.queue_frames = frames;
+        self.queue_bytes = bytes;
+        self
+    }
+
+    pub fn overflow(mut self, overflow: Overflow) -> Self {
+        self.overflow = overflow;
+        self
+    }
+
+    pub fn reconnect(mut self, reconnect: bool) -> Self {
+        self.reconnect = reconnect;
+        self
+    }
+
+    pub fn outbox_bytes(mut self, bytes: usize) -> Self {
+        self.outbox_bytes = bytes;
+        self
+    }
+
+    pub fn subscription_capacity(mut self, capacity: usize) -> Self {
+        self.subscription_capacity = capacity.max(1);
+        self
+    }
+}

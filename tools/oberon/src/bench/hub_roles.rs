@@ -1,0 +1,134 @@
+//! Bench roles that talk through the CommHub, each its own OS process.
+
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use oberon_protocol::{now_ns, Comms, Options};
+
+use super::stats::{one_way_us, SinkReport};
+use super::RoleArgs;
+
+/// Schema id of raw bench bytes (not a bincode type).
+const RAW: u32 = oberon_protocol::schema_id("bench-raw", 1);
+
+pub(crate) fn ready() {
+    println!("ready");
+    let _ = std::io::stdout().flush();
+}
+
+pub(crate) fn report<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_string(value)?);
+    std::io::stdout().flush()?;
+    Ok(())
+}
+
+async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result<Comms> {
+    let mut opts = Options::new(name, &args.hub).reconnect(false).outbox_bytes(4 << 20);
+    if big_queue {
+        opts = opts.queue(1 << 22, 1 << 30).subscription_capacity(1 << 16);
+    }
+    Ok(Comms::connect(opts).await?)
+}
+
+/// Answers every BENCH_PING with a BENCH_PONG carrying the same bytes.
+pub async fn echo(args: RoleArgs) -> anyhow::Result<()> {
+    let comms = connect("bench-echo", &args, false).await?;
+    let mut pings = comms.subscribe_raw("BENCH_*");
+    pings.ready().await;
+    ready();
+    while let Some(msg) = pings.recv().await {
+        let msg = msg?;
+        if msg.header().name == "BENCH_STOP" {
+            break;
+        }
+        comms
+            .publish_raw("BENCH_PONG", Some("bench-ping"), RAW, msg.payload())
+            .await?;
+    }
+    Ok(())
+}
+
+/// Round trips of each size; prints one `{size, rtts}` record per size.
+pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
+    let comms = connect("bench-ping", &args, false).await?;
+    let mut pongs = comms.subscribe_raw("BENCH_PONG");
+    pongs.ready().await;
+    for &size in &args.sizes {
+        let payload = vec![0x5au8; size];
+        let iterations = iterations_for(size, args.iterations);
+        let mut rtts = Vec::with_capacity(iterations);
+        for i in 0..(iterations + iterations / 10) {
+            let t0 = Instant::now();
+            comms
+                .publish_raw("BENCH_PING", Some("bench-echo"), RAW, &payload)
+                .await?;
+            let reply = tokio::time::timeout(Duration::from_secs(5), pongs.recv())
+                .await
+                .context("no pong within 5 s")?
+                .context("hub closed")??;
+            anyhow::ensure!(reply.payload().len() == size, "pong of wrong size");
+            // The first tenth warms caches and the TCP windows.
+            if i >= iterations / 10 {
+                rtts.push(t0.elapsed().as_nanos() as u64);
+            }
+        }
+        let (p50, p99) = one_way_us(&mut rtts);
+        report(&serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}))?;
+    }
+    comms
+        .publish_raw("BENCH_STOP", Some("bench-echo"), RAW, &[])
+        .await?;
+    comms.close().await;
+    Ok(())
+}
+
+/// Fewer round trips for big messages keep the run short.
+pub fn iterations_for(size: usize, base: usize) -> usize {
+    match size {
+        0..=1024 => base,
+        1025..=16384 => base / 2,
+        _ => base / 5,
+    }
+    .max(10)
+}
+
+/// Counts BENCH_DATA until BENCH_END (or 3 s of silence).
+pub async fn sink(args: RoleArgs) -> anyhow::Result<()> {
+    let name = format!("bench-sink-{}", args.id);
+    let comms = connect(&name, &args, true).await?;
+    let mut data = comms.subscribe_raw("BENCH_*").from("bench-flood");
+    data.ready().await;
+    ready();
+    let mut r = SinkReport::default();
+    loop {
+        let msg = match tokio::time::timeout(Duration::from_secs(3), data.recv()).await {
+            Ok(Some(m)) => m?,
+            _ => break,
+        };
+        if msg.header().name == "BENCH_END" {
+            break;
+        }
+        let now = now_ns();
+        if r.received == 0 {
+            r.first_ns = now;
+        }
+        r.last_ns = now;
+        r.received += 1;
+    }
+    report(&r)
+}
+
+/// Publishes `count` messages of `size` bytes as fast as backpressure allows.
+pub async fn flood(args: RoleArgs) -> anyhow::Result<()> {
+    let comms = connect("bench-flood", &args, false).await?;
+    let payload = vec![0xa5u8; args.size];
+    let start = now_ns();
+    for _ in 0..args.count {
+        comms.publish_raw("BENCH_DATA", None, RAW, &payload).await?;
+    }
+    comms.publish_raw("BENCH_END", None, RAW, &[]).await?;
+    let end = now_ns();
+    comms.close().await;
+    report(&serde_json::json!({"sent": args.count, "start_ns": start, "end_ns": end}))
+}

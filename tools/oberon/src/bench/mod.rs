@@ -1,0 +1,286 @@
+//! `oberon bench`: latency, throughput and fan-out through a real hub and
+//! real client processes on loopback, with a bare zenoh peer pair measured
+//! in the same run as the baseline.
+
+mod hub_roles;
+mod procs;
+pub mod stats;
+mod zenoh_roles;
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+
+use procs::{free_port, Children};
+use stats::{aggregate_rate, BenchResult, SinkReport};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Pattern {
+    Latency,
+    Throughput,
+    Fanout,
+    All,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Transports {
+    Both,
+    Hub,
+    Zenoh,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    pub pattern: Pattern,
+    /// Print `{"results": [...]}`.
+    #[arg(long)]
+    pub json: bool,
+    #[arg(long, value_enum, default_value = "both")]
+    pub transport: Transports,
+    /// Messages per throughput or fan-out run.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub count: u64,
+    /// Round trips per latency size (fewer for large sizes).
+    #[arg(long, default_value_t = 10_000)]
+    pub iterations: usize,
+    /// Latency payload sizes, bytes.
+    #[arg(long, value_delimiter = ',', default_value = "8,100,1000,10000,100000")]
+    pub sizes: Vec<usize>,
+    /// Payload size for throughput and fan-out, bytes.
+    #[arg(long, default_value_t = 100)]
+    pub size: usize,
+    /// Receivers in the fan-out pattern.
+    #[arg(long, default_value_t = 8)]
+    pub subscribers: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Role {
+    Echo,
+    Ping,
+    Sink,
+    Flood,
+    ZenohEcho,
+    ZenohPing,
+    ZenohSink,
+    ZenohFlood,
+}
+
+/// A bench role, run by `oberon bench-role` in its own process.
+#[derive(Debug, Clone, Args)]
+pub struct RoleArgs {
+    pub role: Role,
+    #[arg(long, default_value = oberon_protocol::DEFAULT_HUB)]
+    pub hub: String,
+    #[arg(long)]
+    pub endpoint: Option<String>,
+    #[arg(long, default_value_t = 100)]
+    pub size: usize,
+    #[arg(long, value_delimiter = ',', default_value = "100")]
+    pub sizes: Vec<usize>,
+    #[arg(long, default_value_t = 1000)]
+    pub count: u64,
+    #[arg(long, default_value_t = 1000)]
+    pub iterations: usize,
+    #[arg(long, default_value_t = 0)]
+    pub id: usize,
+    #[arg(long, default_value_t = 1)]
+    pub peers: usize,
+}
+
+pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
+    let _log = crate::logging::init("bench");
+    match args.role {
+        Role::Echo => crate::runtime::block_on(hub_roles::echo(args))?,
+        Role::Ping => crate::runtime::block_on(hub_roles::ping(args))?,
+        Role::Sink => crate::runtime::block_on(hub_roles::sink(args))?,
+        Role::Flood => crate::runtime::block_on(hub_roles::flood(args))?,
+        zenoh_role => {
+            let runtime = tokio::runtime::Builder::new_multi_thread()
+                .worker_threads(1)
+                .enable_all()
+                .build()?;
+            runtime.block_on(async move {
+                match zenoh_role {
+                    Role::ZenohEcho => zenoh_roles::echo(args).await,
+                    Role::ZenohPing => zenoh_roles::ping(args).await,
+                    Role::ZenohSink => zenoh_roles::sink(args).await,
+                    _ => zenoh_roles::flood(args).await,
+                }
+            })
+        }
+    }
+}
+
+pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    let _log = crate::logging::init("bench");
+    let mut results = Vec::new();
+    let hub = args.transport != Transports::Zenoh;
+    let zenoh = args.transport != Transports::Hub;
+    let patterns: &[Pattern] = match args.pattern {
+        Pattern::All => &[Pattern::Latency, Pattern::Throughput, Pattern::Fanout],
+        Pattern::Latency => &[Pattern::Latency],
+        Pattern::Throughput => &[Pattern::Throughput],
+        Pattern::Fanout => &[Pattern::Fanout],
+    };
+    for &pattern in patterns {
+        match pattern {
+            Pattern::Latency => {
+                if hub {
+                    results.extend(latency_hub(&args)?);
+                }
+                if zenoh {
+                    results.extend(latency_zenoh(&args)?);
+                }
+            }
+            Pattern::Throughput | Pattern::Fanout => {
+                let subscribers = if pattern == Pattern::Fanout { args.subscribers } else { 1 };
+                if hub {
+                    results.push(flood_hub(&args, subscribers)?);
+                }
+                if zenoh {
+                    results.push(flood_zenoh(&args, subscribers)?);
+                }
+            }
+            Pattern::All => {}
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "results": results }))?);
+    } else {
+        print_table(&results);
+    }
+    Ok(())
+}
+
+fn latency_record(transport: &str, line: &serde_json::Value) -> anyhow::Result<BenchResult> {
+    Ok(BenchResult {
+        pattern: "latency".into(),
+        transport: transport.into(),
+        size_bytes: line["size"].as_u64().context("size")? as usize,
+        p50_us: line["p50_us"].as_f64(),
+        p99_us: line["p99_us"].as_f64(),
+        samples: line["samples"].as_u64(),
+        ..BenchResult::default()
+    })
+}
+
+fn sizes_arg(args: &BenchArgs) -> String {
+    args.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(",")
+}
+
+fn latency_hub(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
+    let mut children = Children::default();
+    let hub = children.hub()?;
+    let echo = children.role(Role::Echo, &["--hub", &hub])?;
+    children.wait_ready(echo)?;
+    let ping = children.role(
+        Role::Ping,
+        &["--hub", &hub, "--sizes", &sizes_arg(args), "--iterations", &args.iterations.to_string()],
+    )?;
+    children
+        .json_lines(ping)?
+        .iter()
+        .map(|line| latency_record("hub", line))
+        .collect()
+}
+
+fn latency_zenoh(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
+    let mut children = Children::default();
+    let endpoint = format!("tcp/127.0.0.1:{}", free_port()?);
+    let echo = children.role(Role::ZenohEcho, &["--endpoint", &endpoint])?;
+    children.wait_ready(echo)?;
+    let ping = children.role(
+        Role::ZenohPing,
+        &["--endpoint", &endpoint, "--sizes", &sizes_arg(args), "--iterations", &args.iterations.to_string()],
+    )?;
+    children
+        .json_lines(ping)?
+        .iter()
+        .map(|line| latency_record("zenoh", line))
+        .collect()
+}
+
+fn flood_record(args: &BenchArgs, transport: &str, sinks: &[SinkReport]) -> BenchResult {
+    let (received, rate) = aggregate_rate(sinks);
+    let expected = args.count * sinks.len() as u64;
+    let fanout = sinks.len() > 1;
+    BenchResult {
+        pattern: if fanout { "fanout" } else { "throughput" }.into(),
+        transport: transport.into(),
+        size_bytes: args.size,
+        msgs_per_s: (!fanout).then_some(rate),
+        deliveries_per_s: fanout.then_some(rate),
+        lost: Some(expected.saturating_sub(received)),
+        subscribers: Some(sinks.len() as u32),
+        ..BenchResult::default()
+    }
+}
+
+fn sink_reports(children: &mut Children, sinks: Vec<usize>) -> anyhow::Result<Vec<SinkReport>> {
+    sinks
+        .into_iter()
+        .map(|s| {
+            let lines = children.json_lines(s)?;
+            let line = lines.last().context("sink printed no report")?;
+            Ok(serde_json::from_value(line.clone())?)
+        })
+        .collect()
+}
+
+fn flood_hub(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResult> {
+    let mut children = Children::default();
+    let hub = children.hub()?;
+    let mut sinks = Vec::new();
+    for id in 0..subscribers {
+        let sink = children.role(Role::Sink, &["--hub", &hub, "--id", &id.to_string()])?;
+        children.wait_ready(sink)?;
+        sinks.push(sink);
+    }
+    let flood = children.role(
+        Role::Flood,
+        &["--hub", &hub, "--count", &args.count.to_string(), "--size", &args.size.to_string()],
+    )?;
+    children.json_lines(flood)?;
+    let reports = sink_reports(&mut children, sinks)?;
+    Ok(flood_record(args, "hub", &reports))
+}
+
+fn flood_zenoh(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResult> {
+    let mut children = Children::default();
+    let endpoint = format!("tcp/127.0.0.1:{}", free_port()?);
+    let flood = children.role(
+        Role::ZenohFlood,
+        &[
+            "--endpoint", &endpoint,
+            "--count", &args.count.to_string(),
+            "--size", &args.size.to_string(),
+            "--peers", &subscribers.to_string(),
+        ],
+    )?;
+    let mut sinks = Vec::new();
+    for id in 0..subscribers {
+        let sink = children.role(Role::ZenohSink, &["--endpoint", &endpoint, "--id", &id.to_string()])?;
+        children.wait_ready(sink)?;
+        sinks.push(sink);
+    }
+    children.json_lines(flood)?;
+    let reports = sink_reports(&mut children, sinks)?;
+    Ok(flood_record(args, "zenoh", &reports))
+}
+
+fn print_table(results: &[BenchResult]) {
+    println!("{:<11} {:<6} {:>8} {:>9} {:>9} {:>14} {:>8}", "pattern", "via", "bytes", "p50 us", "p99 us", "msgs/s", "lost");
+    for r in results {
+        let rate = r.msgs_per_s.or(r.deliveries_per_s);
+        println!(
+            "{:<11} {:<6} {:>8} {:>9} {:>9} {:>14} {:>8}",
+            r.pattern,
+            r.transport,
+            r.size_bytes,
+            r.p50_us.map(|v| format!("{v:.1}")).unwrap_or_default(),
+            r.p99_us.map(|v| format!("{v:.1}")).unwrap_or_default(),
+            rate.map(|v| format!("{v:.0}")).unwrap_or_default(),
+            r.lost.map(|v| v.to_string()).unwrap_or_default(),
+        );
+    }
+}

@@ -1,0 +1,28 @@
+//! One module per subcommand.
+
+pub mod client_args;
+pub mod hub;
+pub mod publish;
+pub mod spy;
+pub mod status;
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+/// Reads a token file, trimming the trailing newline editors add.
+pub fn read_token(path: Option<&PathBuf>) -> anyhow::Result<Option<String>> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read token file {}", path.display()))?;
+    let token = text.trim().to_owned();
+    anyhow::ensure!(!token.is_empty(), "token file {} is empty", path.display());
+    Ok(Some(token))
+}
+
+/// A process name unique to this invocation, such as `spy-4711`.
+pub fn tool_name(prefix: &str) -> String {
+    format!("{prefix}-{}", std::process::id())
+}

@@ -1,0 +1,165 @@
+//! `oberon status`: the CommHub window, once.
+
+use std::time::Duration;
+
+use anyhow::Context;
+use clap::Args;
+use oberon_protocol::payloads::{HubStatus, HUB_STATUS};
+use oberon_protocol::Comms;
+
+use super::client_args::ClientArgs;
+
+#[derive(Debug, Args)]
+pub struct StatusArgs {
+    #[command(flatten)]
+    pub client: ClientArgs,
+    /// Print one JSON document.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: StatusArgs) -> anyhow::Result<()> {
+    let name = super::tool_name("status");
+    let _log = crate::logging::init(&name);
+    let opts = args.client.options(&name)?.reconnect(false);
+    let status = crate::runtime::block_on(fetch(opts))??;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&json(&status, &name))?);
+    } else {
+        print!("{}", table(&status, &name));
+    }
+    Ok(())
+}
+
+/// Asks the hub for its status and waits for the reply addressed to us.
+pub async fn fetch(opts: oberon_protocol::Options) -> anyhow::Result<HubStatus> {
+    let hub = opts.hub.clone();
+    let comms = Comms::connect(opts).await?;
+    let mut replies = comms.subscribe(&HUB_STATUS).from("commhub");
+    replies.ready().await;
+    comms.request_status();
+    let wait = async {
+        while let Some(msg) = replies.recv().await {
+            let msg = msg?;
+            if msg.header.dest.is_some() {
+                return Ok(msg.value);
+            }
+        }
+        anyhow::bail!("the hub at {hub} closed the connection")
+    };
+    tokio::time::timeout(Duration::from_secs(5), wait)
+        .await
+        .context("no HUB_STATUS reply within 5 s")?
+}
+
+fn json(status: &HubStatus, me: &str) -> serde_json::Value {
+    let processes: Vec<serde_json::Value> = status
+        .processes
+        .iter()
+        .filter(|p| p.name != me)
+        .map(|p| {
+            serde_json::json!({
+                "name": p.name,
+                "address": p.address,
+                "since": p.since,
+                "version": p.version,
+                "replay": p.replay,
+                "msgs_in_per_s": p.msgs_in_per_s,
+                "msgs_out_per_s": p.msgs_out_per_s,
+                "bytes_in_per_s": p.bytes_in_per_s,
+                "bytes_out_per_s": p.bytes_out_per_s,
+                "msgs_in_per_s_10s": p.msgs_in_per_s_10s,
+                "msgs_out_per_s_10s": p.msgs_out_per_s_10s,
+                "bytes_in_per_s_10s": p.bytes_in_per_s_10s,
+                "bytes_out_per_s_10s": p.bytes_out_per_s_10s,
+                "msgs_in": p.msgs_in,
+                "msgs_out": p.msgs_out,
+                "drops": p.drops,
+                "queued_frames": p.queued_frames,
+                "subscriptions": p.subscriptions.iter().map(|s| serde_json::json!({
+                    "name": s.name, "source": s.source
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "hub": {
+            "version": status.hub_version,
+            "listen": status.listen,
+            "started": status.started,
+            "now": status.now,
+            "frames_routed": status.frames_routed,
+        },
+        "processes": processes,
+        "incidents": status.recent_incidents,
+    })
+}
+
+/// Human-readable age such as `3m12s`.
+pub fn age(now_ns: u64, since_ns: u64) -> String {
+    let s = now_ns.saturating_sub(since_ns) / 1_000_000_000;
+    match s {
+        0..=59 => format!("{s}s"),
+        60..=3599 => format!("{}m{:02}s", s / 60, s % 60),
+        _ => format!("{}h{:02}m", s / 3600, (s % 3600) / 60),
+    }
+}
+
+/// Rates with SI prefixes, as a column should show them.
+pub fn si(v: f64) -> String {
+    if v >= 1e6 {
+        format!("{:.1}M", v / 1e6)
+    } else if v >= 1e3 {
+        format!("{:.1}k", v / 1e3)
+    } else {
+        format!("{v:.0}")
+    }
+}
+
+pub fn table(status: &HubStatus, me: &str) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "CommHub {} on {}, up {}, {} frames routed",
+        status.hub_version,
+        status.listen,
+        age(status.now, status.started),
+        status.frames_routed
+    );
+    let _ = writeln!(
+        out,
+        "{:<20} {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>7}  subscriptions",
+        "process", "address", "since", "msg/s in", "msg/s out", "B/s in", "B/s out", "drops"
+    );
+    for p in status.processes.iter().filter(|p| p.name != me) {
+        let subs: Vec<String> = p
+            .subscriptions
+            .iter()
+            .map(|s| {
+                if s.source == "*" {
+                    s.name.clone()
+                } else {
+                    format!("{}@{}", s.name, s.source)
+                }
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "{:<20} {:<22} {:>7} {:>8} {:>9} {:>9} {:>9} {:>7}  {}",
+            p.name,
+            p.address,
+            age(status.now, p.since),
+            si(p.msgs_in_per_s),
+            si(p.msgs_out_per_s),
+            si(p.bytes_in_per_s),
+            si(p.bytes_out_per_s),
+            p.drops,
+            subs.join(" ")
+        );
+    }
+    for i in &status.recent_incidents {
+        let _ = writeln!(out, "closed {} ({}): {}", i.process, i.address, i.reason);
+    }
+    out
+}
