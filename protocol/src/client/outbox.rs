@@ -63,14 +63,15 @@ impl Outbox {
                     return Err(Closed);
                 }
                 if state.buf.len() < self.limit {
-                    return Ok(self.append(&mut state, &mut write));
+                    return Ok(self.append(&mut state, &mut write, true));
                 }
             }
             notified.await;
         }
     }
 
-    /// Appends ignoring the limit: control frames must never wait.
+    /// Appends ignoring the limit: control frames must never wait. They
+    /// take no sequence number.
     pub(crate) fn push_now<E>(
         &self,
         mut write: impl FnMut(&mut BytesMut, u64) -> Result<(), E>,
@@ -79,18 +80,21 @@ impl Outbox {
         if state.closed {
             return Err(Closed);
         }
-        Ok(self.append(&mut state, &mut write))
+        Ok(self.append(&mut state, &mut write, false))
     }
 
     fn append<E>(
         &self,
         state: &mut State,
         write: &mut impl FnMut(&mut BytesMut, u64) -> Result<(), E>,
+        message: bool,
     ) -> Result<u64, E> {
         let was_empty = state.buf.is_empty();
         let seq = state.next_seq;
         write(&mut state.buf, seq)?;
-        state.next_seq += 1;
+        if message {
+            state.next_seq += 1;
+        }
         if was_empty {
             self.data.notify_one();
         }

@@ -1,0 +1,49 @@
+//! `oberon-gpf`: the mapping mathematics of OberonSuite, after Newman's 1999 thesis.
+//!
+//! This crate is for the two SLAM filters the vehicle runs side by side:
+//! - the **GPF** (geometric projection filter, thesis ch. 4): a relative map filter
+//!   ([`rmf`]) fed with ACRM observations ([`acrm`], eq. 6.2-6.5), loop constraints
+//!   over the map network ([`network`], [`constraints`]), the constrained projection
+//!   ([`projection`], eq. 4.34-4.36) run on a schedule apart from the O(1) updates
+//!   ([`scheduler`], [`gpf`]), and the absolute map / vehicle fix deduced from it
+//!   ([`absolute`], eq. 4.42);
+//! - the **AMF** (absolute map filter, EKF-SLAM, thesis ch. 2) in [`amf`];
+//! - online data association by NIS gating ([`association`]);
+//! - a loader for the UTIAS MRCLAM text files ([`mrclam`]) and an offline runner that
+//!   feeds a time-ordered event list through both filters ([`offline`]).
+//!
+//! What it must not do: no networking, no bus, no threads or async, no clocks, and no
+//! I/O except reading the MRCLAM dataset files in [`mrclam`]. The bus process wrapper
+//! (`run(config, shutdown)`) and the CLI live elsewhere and call the functions here.
+//! Bad input (files, observations, configurations) yields a [`GpfError`], never a panic.
+
+pub mod absolute;
+pub mod acrm;
+pub mod amf;
+pub mod association;
+pub mod constraints;
+pub mod error;
+pub mod gpf;
+pub mod linalg;
+pub mod metrics;
+pub mod mrclam;
+pub mod network;
+pub mod observation;
+pub mod offline;
+pub mod projection;
+pub mod rmf;
+pub mod scheduler;
+
+pub use absolute::{AbsoluteLandmark, AbsoluteMap, Seed, Traversal, VehicleFix};
+pub use acrm::{acrm_observation, AcrmObservation, AcrmPairer, PairingPolicy, PairingRule};
+pub use amf::{Amf, AmfConfig, AmfOutcome, VehicleModel};
+pub use association::{Association, AssociationConfig, Associator, Candidate, LabelPolicy};
+pub use constraints::{ConstraintCounts, ConstraintRow, ExternalConstraint, Loop, LoopRule};
+pub use error::GpfError;
+pub use gpf::{Gpf, GpfConfig};
+pub use network::MapNetwork;
+pub use observation::{LandmarkId, VlmObservation};
+pub use offline::{run_offline, Event, OfflineConfig, OfflineResult};
+pub use projection::{project, ConstrainedMap};
+pub use rmf::{RelativeState, Rmf, RmfUpdate};
+pub use scheduler::{SchedulePolicy, Scheduler};

@@ -1,0 +1,1 @@
+//! oberon-sonar: the sonar driver library (in progress).

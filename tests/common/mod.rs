@@ -1,0 +1,102 @@
+//! Helpers for the end-to-end tests: real `oberon` processes on port 0,
+//! real sockets, killed when the test ends.
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+use oberon_protocol::{Comms, Options};
+
+pub const OBERON: &str = env!("CARGO_BIN_EXE_oberon");
+
+/// A child process killed on drop.
+#[derive(Debug)]
+pub struct Proc {
+    pub child: Child,
+}
+
+impl Proc {
+    pub fn spawn(args: &[&str]) -> Proc {
+        let child = Command::new(OBERON)
+            .args(args)
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn oberon");
+        Proc { child }
+    }
+
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    pub fn kill9(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A running `oberon hub`.
+#[derive(Debug)]
+pub struct Hub {
+    pub proc: Proc,
+    pub addr: String,
+}
+
+impl Hub {
+    pub fn start() -> Hub {
+        Hub::start_with(&["--listen", "127.0.0.1:0"])
+    }
+
+    /// Starts a hub with extra arguments; reads the address it prints.
+    pub fn start_with(args: &[&str]) -> Hub {
+        let mut full = vec!["hub"];
+        full.extend_from_slice(args);
+        let mut proc = Proc::spawn(&full);
+        let stdout = proc.child.stdout.take().expect("stdout");
+        let mut line = String::new();
+        BufReader::new(stdout).read_line(&mut line).expect("hub output");
+        let addr = line
+            .trim()
+            .strip_prefix("commhub listening on ")
+            .unwrap_or_else(|| panic!("unexpected hub output {line:?}"))
+            .to_owned();
+        Hub { proc, addr }
+    }
+
+    pub fn opts(&self, name: &str) -> Options {
+        Options::new(name, &self.addr)
+    }
+
+    pub async fn client(&self, name: &str) -> Comms {
+        Comms::connect(self.opts(name)).await.expect("connect")
+    }
+}
+
+/// A port free on loopback now, for tests that restart a hub in place.
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .expect("bind")
+        .local_addr()
+        .expect("addr")
+        .port()
+}
+
+pub const WAIT: Duration = Duration::from_secs(10);
+
+/// Awaits `f` or fails the test after `WAIT`.
+pub async fn within<F: std::future::Future>(what: &str, f: F) -> F::Output {
+    tokio::time::timeout(WAIT, f)
+        .await
+        .unwrap_or_else(|_| panic!("timed out waiting for {what}"))
+}
