@@ -6,6 +6,8 @@
 //! read frames and write queues (`link.rs`). The hub decodes headers only
 //! and forwards frame bytes unchanged. It must not decode payloads.
 
+#[doc(hidden)]
+pub mod harness;
 mod link;
 mod queue;
 mod router;

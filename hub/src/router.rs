@@ -117,6 +117,19 @@ impl Router {
         }
     }
 
+    pub(crate) fn join_for_harness(
+        &mut self,
+        hello: Hello,
+        address: String,
+        queue: Arc<LinkQueue>,
+    ) -> Result<LinkId, (RefuseReason, String)> {
+        self.join(hello, address, queue)
+    }
+
+    pub(crate) fn frames_for_harness(&mut self, link: LinkId, frames: Vec<Frame>) {
+        self.handle(Event::Frames { link, frames });
+    }
+
     fn handle(&mut self, event: Event) {
         match event {
             Event::Join {
