@@ -1,1 +1,41 @@
-//! oberon-sonar: the sonar driver library (in progress).
+//! oberon-sonar: the sonar driver's library, for a SeaKing-like scanning
+//! sonar (thesis 5.5, 6.2).
+//!
+//! It holds the pure parts of the `oberon sonar` process: the Tritech SeaNet
+//! and Imagenex 881A codecs with a streaming, resynchronising decoder; a
+//! protocol-neutral packet model and the `decode --json` report; ping
+//! synthesis for the `sim` back end; and the thesis's processing, principal
+//! returns (6.2.1) and point landmarks (6.2.2).
+//!
+//! It must not do I/O: no networking, no bus, no serial ports, no files, no
+//! clocks or threads. Callers pass bytes, pings, time stamps and noise in,
+//! and get values out; the process crate wires them to the bus and devices.
+
+pub mod angle;
+pub mod capture;
+pub mod config;
+pub mod decoder;
+pub mod error;
+pub mod imagenex;
+pub mod landmarks;
+pub mod packet;
+pub mod principal;
+pub mod processor;
+pub mod scan;
+pub mod seanet;
+pub mod synth;
+
+pub use capture::{decode_capture, report_json, CaptureReport, DecodedPacket, Protocol};
+pub use config::{
+    LandmarkConfig, PrincipalConfig, ProcessingConfig, ScanConfig, SonarConfig, SynthConfig,
+};
+pub use decoder::{Decoder, Framer, Item, Undecodable};
+pub use error::{ConfigError, EncodeError, FrameError};
+pub use imagenex::Imagenex881Framer;
+pub use landmarks::{LandmarkExtractor, LandmarkObs, ReturnSample};
+pub use packet::{Packet, PacketKind};
+pub use principal::{PrincipalDetector, PrincipalReturn};
+pub use processor::{Ping, SonarProcessor};
+pub use scan::ScanHead;
+pub use seanet::SeaNetFramer;
+pub use synth::{synth_ping, Noise, Pose, SplitMix64, Target, World};
