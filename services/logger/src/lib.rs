@@ -1,0 +1,1 @@
+//! oberon-logger: placeholder until its issue lands.

@@ -1,0 +1,1 @@
+//! oberon-pid: placeholder until its issue lands.

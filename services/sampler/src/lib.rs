@@ -1,0 +1,1 @@
+//! oberon-sampler: placeholder until its issue lands.

@@ -1,0 +1,1 @@
+//! oberon-sim: placeholder until its issue lands.

@@ -1,0 +1,1 @@
+//! oberon-vsi: placeholder until its issue lands.
