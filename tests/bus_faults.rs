@@ -12,12 +12,17 @@ use oberon_protocol::frame::split_frame;
 use oberon_protocol::payloads::{
     Heading, HubProcessLeft, HubStatus, HEADING, HUB_PROCESS_JOINED, HUB_PROCESS_LEFT, HUB_STATUS,
 };
-use oberon_protocol::{Comms, CommsEvent, ConnectError, HeaderRef, Options, Overflow, Payload, RefuseReason};
+use oberon_protocol::{
+    Comms, CommsEvent, ConnectError, HeaderRef, Options, Overflow, Payload, RefuseReason,
+};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
 
 fn heading(h: f64) -> Heading {
-    Heading { heading: h, sigma: 0.01 }
+    Heading {
+        heading: h,
+        sigma: 0.01,
+    }
 }
 
 fn hello(name: &str) -> Hello {
@@ -47,7 +52,10 @@ async fn raw_client(addr: &str, hello_frame: BytesMut) -> (TcpStream, HelloReply
     (stream, HelloReply::decode(&frame).expect("reply decodes"))
 }
 
-async fn next_left(sub: &mut oberon_protocol::Subscription<HubProcessLeft>, name: &str) -> HubProcessLeft {
+async fn next_left(
+    sub: &mut oberon_protocol::Subscription<HubProcessLeft>,
+    name: &str,
+) -> HubProcessLeft {
     within("HUB_PROCESS_LEFT", async {
         loop {
             let m = sub.recv().await.expect("open").expect("typed");
@@ -64,7 +72,9 @@ async fn a_second_process_with_a_taken_name_is_refused() {
     let hub = Hub::start();
     let _first = hub.client("sonar").await;
     match Comms::connect(hub.opts("sonar")).await {
-        Err(ConnectError::Refused { reason, message, .. }) => {
+        Err(ConnectError::Refused {
+            reason, message, ..
+        }) => {
             assert_eq!(reason, RefuseReason::NameInUse);
             assert!(message.contains("sonar"), "{message}");
         }
@@ -94,7 +104,10 @@ async fn only_a_replay_connection_may_send_under_another_source() {
 
     let impostor = hub.client("impostor").await;
     let mut events = impostor.events();
-    impostor.send_with_header(&forged, &payload).await.expect("queued");
+    impostor
+        .send_with_header(&forged, &payload)
+        .await
+        .expect("queued");
     let refused = within("delivery error", async {
         loop {
             if let Ok(CommsEvent::DeliveryError { seq, reason, .. }) = events.recv().await {
@@ -105,11 +118,21 @@ async fn only_a_replay_connection_may_send_under_another_source() {
     .await;
     assert_eq!(refused.0, 41);
     assert!(refused.1.contains("replay"), "{}", refused.1);
-    assert!(tokio::time::timeout(Duration::from_millis(300), sub.recv()).await.is_err());
+    assert!(tokio::time::timeout(Duration::from_millis(300), sub.recv())
+        .await
+        .is_err());
 
-    let player = Comms::connect(hub.opts("playback").replay(true)).await.expect("replay connect");
-    player.send_with_header(&forged, &payload).await.expect("queued");
-    let m = within("replayed", sub.recv()).await.expect("open").expect("typed");
+    let player = Comms::connect(hub.opts("playback").replay(true))
+        .await
+        .expect("replay connect");
+    player
+        .send_with_header(&forged, &payload)
+        .await
+        .expect("queued");
+    let m = within("replayed", sub.recv())
+        .await
+        .expect("open")
+        .expect("typed");
     assert_eq!(m.header.source, "sampler");
     assert_eq!(m.header.seq, 41);
 }
@@ -124,7 +147,9 @@ async fn a_slow_receiver_does_not_stall_others_and_its_drops_are_counted() {
         .expect("connect");
     let mut slow_sub = slow.subscribe_raw("SONAR_DATA");
     slow_sub.ready().await;
-    let fast = Comms::connect(hub.opts("fast").queue(1 << 20, 1 << 30)).await.expect("connect");
+    let fast = Comms::connect(hub.opts("fast").queue(1 << 20, 1 << 30))
+        .await
+        .expect("connect");
     let mut fast_sub = fast.subscribe_raw("SONAR_DATA");
     fast_sub.ready().await;
     let status = hub.client("watcher").await;
@@ -136,14 +161,24 @@ async fn a_slow_receiver_does_not_stall_others_and_its_drops_are_counted() {
     let fast_reader = tokio::spawn(async move {
         let mut got = 0u64;
         while got < N {
-            let m = within("fast receiver", fast_sub.recv()).await.expect("open").expect("raw");
-            assert_eq!(m.header().seq, got, "fast receiver lost or reordered a frame");
+            let m = within("fast receiver", fast_sub.recv())
+                .await
+                .expect("open")
+                .expect("raw");
+            assert_eq!(
+                m.header().seq,
+                got,
+                "fast receiver lost or reordered a frame"
+            );
             got += 1;
         }
         got
     });
     for _ in 0..N {
-        publisher.publish_raw("SONAR_DATA", None, 1, &blob).await.expect("publish");
+        publisher
+            .publish_raw("SONAR_DATA", None, 1, &blob)
+            .await
+            .expect("publish");
     }
     assert_eq!(fast_reader.await.expect("reader"), N);
 
@@ -203,8 +238,14 @@ async fn a_client_killed_with_sigkill_leaves_and_nothing_else_changes() {
     let gone = next_left(&mut left, &spy_name).await;
     assert!(!gone.reason.is_empty());
 
-    publisher.publish(&HEADING, &heading(5.0)).await.expect("pub");
-    let m = within("traffic after the kill", sub.recv()).await.expect("open").expect("typed");
+    publisher
+        .publish(&HEADING, &heading(5.0))
+        .await
+        .expect("pub");
+    let m = within("traffic after the kill", sub.recv())
+        .await
+        .expect("open")
+        .expect("typed");
     assert_eq!(m.value.heading, 5.0);
 }
 
@@ -217,8 +258,19 @@ async fn clients_reconnect_and_resubscribe_after_a_hub_restart() {
     let receiver = hub.client("pid").await;
     let mut sub = receiver.subscribe(&HEADING).from("sampler");
     sub.ready().await;
-    publisher.publish(&HEADING, &heading(1.0)).await.expect("pub");
-    assert_eq!(within("before", sub.recv()).await.expect("open").expect("ok").value.heading, 1.0);
+    publisher
+        .publish(&HEADING, &heading(1.0))
+        .await
+        .expect("pub");
+    assert_eq!(
+        within("before", sub.recv())
+            .await
+            .expect("open")
+            .expect("ok")
+            .value
+            .heading,
+        1.0
+    );
 
     hub.proc.kill9();
     within("both notice", async {
@@ -233,8 +285,12 @@ async fn clients_reconnect_and_resubscribe_after_a_hub_restart() {
     // Re-subscription is asynchronous: keep publishing until one arrives.
     let got = within("after restart", async {
         loop {
-            publisher.publish(&HEADING, &heading(2.0)).await.expect("pub");
-            if let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(100), sub.recv()).await {
+            publisher
+                .publish(&HEADING, &heading(2.0))
+                .await
+                .expect("pub");
+            if let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(100), sub.recv()).await
+            {
                 return m.expect("typed").value.heading;
             }
         }
@@ -283,10 +339,24 @@ async fn a_malformed_frame_closes_only_its_own_connection() {
         let mut rest = Vec::new();
         let _ = within("close", stream.read_to_end(&mut rest)).await;
     }
-    publisher.publish(&HEADING, &heading(3.0)).await.expect("pub");
-    assert_eq!(within("others unaffected", sub.recv()).await.expect("open").expect("ok").value.heading, 3.0);
+    publisher
+        .publish(&HEADING, &heading(3.0))
+        .await
+        .expect("pub");
+    assert_eq!(
+        within("others unaffected", sub.recv())
+            .await
+            .expect("open")
+            .expect("ok")
+            .value
+            .heading,
+        3.0
+    );
     let status = oberon_cli_status(&hub.addr);
-    assert!(status.contains("malformed"), "status shows the incident: {status}");
+    assert!(
+        status.contains("malformed"),
+        "status shows the incident: {status}"
+    );
 }
 
 fn oberon_cli_status(addr: &str) -> String {
@@ -294,7 +364,11 @@ fn oberon_cli_status(addr: &str) -> String {
         .args(["status", "--hub", addr, "--json"])
         .output()
         .expect("run status");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
@@ -341,15 +415,28 @@ async fn non_loopback_needs_a_token_and_a_wrong_token_is_refused() {
     std::fs::create_dir_all(&dir).expect("dir");
     let token_file = dir.join("token");
     std::fs::write(&token_file, "s3cret\n").expect("write token");
-    let hub = Hub::start_with(&["--listen", "127.0.0.1:0", "--token-file", token_file.to_str().expect("utf8")]);
-    let wrong = Comms::connect(Options::new("intruder", &hub.addr).token(Some("guess".into()))).await;
+    let hub = Hub::start_with(&[
+        "--listen",
+        "127.0.0.1:0",
+        "--token-file",
+        token_file.to_str().expect("utf8"),
+    ]);
+    let wrong =
+        Comms::connect(Options::new("intruder", &hub.addr).token(Some("guess".into()))).await;
     match wrong {
         Err(ConnectError::Refused { reason, .. }) => assert_eq!(reason, RefuseReason::AuthFailed),
         other => panic!("expected auth refusal, got {other:?}"),
     }
     let none = Comms::connect(Options::new("anonymous", &hub.addr)).await;
-    assert!(matches!(none, Err(ConnectError::Refused { reason: RefuseReason::AuthFailed, .. })));
-    let right = Comms::connect(Options::new("friend", &hub.addr).token(Some("s3cret".into()))).await;
+    assert!(matches!(
+        none,
+        Err(ConnectError::Refused {
+            reason: RefuseReason::AuthFailed,
+            ..
+        })
+    ));
+    let right =
+        Comms::connect(Options::new("friend", &hub.addr).token(Some("s3cret".into()))).await;
     assert!(right.is_ok(), "{right:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -11,7 +11,10 @@ use oberon_protocol::payloads::{Depth, Heading, VsiQuery, DEPTH, HEADING, VSI_QU
 use oberon_protocol::{CommsEvent, Payload, RecvError};
 
 fn heading(h: f64) -> Heading {
-    Heading { heading: h, sigma: 0.01 }
+    Heading {
+        heading: h,
+        sigma: 0.01,
+    }
 }
 
 #[tokio::test]
@@ -31,19 +34,30 @@ async fn broadcast_reaches_every_matching_process_once_and_never_the_sender() {
         subs.push((c, a, b));
     }
     for i in 0..10 {
-        publisher.publish(&HEADING, &heading(i as f64)).await.expect("publish");
+        publisher
+            .publish(&HEADING, &heading(i as f64))
+            .await
+            .expect("publish");
     }
     for (_c, a, b) in &mut subs {
         for i in 0..10 {
-            let msg = within("heading", a.recv()).await.expect("open").expect("typed");
+            let msg = within("heading", a.recv())
+                .await
+                .expect("open")
+                .expect("typed");
             assert_eq!(msg.value.heading, i as f64);
             assert_eq!(msg.header.source, "sampler");
-            let raw = within("raw heading", b.recv()).await.expect("open").expect("raw");
+            let raw = within("raw heading", b.recv())
+                .await
+                .expect("open")
+                .expect("raw");
             assert_eq!(raw.header().seq, msg.header.seq);
         }
     }
     // Nothing came back to the sender.
-    assert!(tokio::time::timeout(Duration::from_millis(300), own.recv()).await.is_err());
+    assert!(tokio::time::timeout(Duration::from_millis(300), own.recv())
+        .await
+        .is_err());
 }
 
 #[tokio::test]
@@ -59,28 +73,62 @@ async fn filters_by_name_glob_and_by_source() {
     // Both filters live on one process, so each frame arrives once and is
     // handed to each local subscription that matches.
     sampler.publish(&HEADING, &heading(1.0)).await.expect("pub");
-    sampler.publish(&DEPTH, &Depth { depth: 2.0, sigma: 0.1 }).await.expect("pub");
+    sampler
+        .publish(
+            &DEPTH,
+            &Depth {
+                depth: 2.0,
+                sigma: 0.1,
+            },
+        )
+        .await
+        .expect("pub");
     sonar.publish(&HEADING, &heading(3.0)).await.expect("pub");
-    sonar.publish(&DEPTH, &Depth { depth: 4.0, sigma: 0.1 }).await.expect("pub");
+    sonar
+        .publish(
+            &DEPTH,
+            &Depth {
+                depth: 4.0,
+                sigma: 0.1,
+            },
+        )
+        .await
+        .expect("pub");
     let mut got_name = BTreeSet::new();
     for _ in 0..2 {
-        let m = within("by name", by_name.recv()).await.expect("open").expect("ok");
+        let m = within("by name", by_name.recv())
+            .await
+            .expect("open")
+            .expect("ok");
         got_name.insert((m.header().name.to_owned(), m.header().source.to_owned()));
     }
     assert_eq!(
         got_name,
-        BTreeSet::from([("HEADING".into(), "sampler".into()), ("HEADING".into(), "sonar".into())])
+        BTreeSet::from([
+            ("HEADING".into(), "sampler".into()),
+            ("HEADING".into(), "sonar".into())
+        ])
     );
     let mut got_source = BTreeSet::new();
     for _ in 0..2 {
-        let m = within("by source", by_source.recv()).await.expect("open").expect("ok");
+        let m = within("by source", by_source.recv())
+            .await
+            .expect("open")
+            .expect("ok");
         got_source.insert((m.header().name.to_owned(), m.header().source.to_owned()));
     }
     assert_eq!(
         got_source,
-        BTreeSet::from([("DEPTH".into(), "sampler".into()), ("HEADING".into(), "sampler".into())])
+        BTreeSet::from([
+            ("DEPTH".into(), "sampler".into()),
+            ("HEADING".into(), "sampler".into())
+        ])
     );
-    assert!(tokio::time::timeout(Duration::from_millis(300), by_source.recv()).await.is_err());
+    assert!(
+        tokio::time::timeout(Duration::from_millis(300), by_source.recv())
+            .await
+            .is_err()
+    );
 }
 
 #[tokio::test]
@@ -94,15 +142,30 @@ async fn point_to_point_ignores_filters_and_unknown_destination_is_an_error() {
     let mut bystander_in = bystander.subscribe(&VSI_QUERY);
     vsi_in.ready().await;
     bystander_in.ready().await;
-    let query = VsiQuery { variable: "HEADING".into() };
-    asker.send_to("vsi", &VSI_QUERY, &query).await.expect("send");
-    let got = within("direct", vsi_in.recv()).await.expect("open").expect("typed");
+    let query = VsiQuery {
+        variable: "HEADING".into(),
+    };
+    asker
+        .send_to("vsi", &VSI_QUERY, &query)
+        .await
+        .expect("send");
+    let got = within("direct", vsi_in.recv())
+        .await
+        .expect("open")
+        .expect("typed");
     assert_eq!(got.value, query);
     assert_eq!(got.header.dest.as_deref(), Some("vsi"));
-    assert!(tokio::time::timeout(Duration::from_millis(300), bystander_in.recv()).await.is_err());
+    assert!(
+        tokio::time::timeout(Duration::from_millis(300), bystander_in.recv())
+            .await
+            .is_err()
+    );
 
     let mut events = asker.events();
-    let seq = asker.send_to("ghost", &VSI_QUERY, &query).await.expect("send");
+    let seq = asker
+        .send_to("ghost", &VSI_QUERY, &query)
+        .await
+        .expect("send");
     let error = within("delivery error", async {
         loop {
             if let Ok(CommsEvent::DeliveryError { seq, dest, reason }) = events.recv().await {
@@ -130,12 +193,18 @@ async fn order_is_fifo_per_source_and_receiver_under_a_flood() {
     const N: u64 = 20_000;
     let flood = tokio::spawn(async move {
         for i in 0..N {
-            publisher.publish(&HEADING, &heading(i as f64)).await.expect("publish");
+            publisher
+                .publish(&HEADING, &heading(i as f64))
+                .await
+                .expect("publish");
         }
         publisher
     });
     for i in 0..N {
-        let m = within("flood", sub.recv()).await.expect("open").expect("typed");
+        let m = within("flood", sub.recv())
+            .await
+            .expect("open")
+            .expect("typed");
         assert_eq!(m.value.heading, i as f64, "message {i} out of order");
         assert_eq!(m.header.seq, i);
     }
@@ -152,12 +221,22 @@ async fn a_frame_of_another_schema_is_an_error_item_not_garbage() {
     let receiver = hub.client("pid").await;
     let mut sub = receiver.subscribe(&HEADING);
     sub.ready().await;
-    let depth_bytes = oberon_protocol::codec::encode_to_vec(&Depth { depth: 1.0, sigma: 0.1 }, "test").expect("enc");
+    let depth_bytes = oberon_protocol::codec::encode_to_vec(
+        &Depth {
+            depth: 1.0,
+            sigma: 0.1,
+        },
+        "test",
+    )
+    .expect("enc");
     publisher
         .publish_raw("HEADING", None, Depth::SCHEMA, &depth_bytes)
         .await
         .expect("pub");
-    publisher.publish(&HEADING, &heading(7.0)).await.expect("pub");
+    publisher
+        .publish(&HEADING, &heading(7.0))
+        .await
+        .expect("pub");
     let first = within("mismatch", sub.recv()).await.expect("open");
     match first {
         Err(RecvError::SchemaMismatch { expected, got, .. }) => {
@@ -166,7 +245,10 @@ async fn a_frame_of_another_schema_is_an_error_item_not_garbage() {
         }
         other => panic!("expected a schema mismatch, got {other:?}"),
     }
-    let second = within("next", sub.recv()).await.expect("open").expect("typed");
+    let second = within("next", sub.recv())
+        .await
+        .expect("open")
+        .expect("typed");
     assert_eq!(second.value.heading, 7.0);
 }
 
@@ -181,7 +263,13 @@ async fn callback_form_receives_messages() {
     let _task = sub.callback(move |m| {
         let _ = tx.send(m.map(|m| m.value.heading));
     });
-    publisher.publish(&HEADING, &heading(0.25)).await.expect("pub");
-    let got = within("callback", rx.recv()).await.expect("sent").expect("typed");
+    publisher
+        .publish(&HEADING, &heading(0.25))
+        .await
+        .expect("pub");
+    let got = within("callback", rx.recv())
+        .await
+        .expect("sent")
+        .expect("typed");
     assert_eq!(got, 0.25);
 }

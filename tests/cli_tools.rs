@@ -10,7 +10,11 @@ use common::{within, Hub, Proc, OBERON};
 use oberon_protocol::payloads::{PidMode, HEADING, PID_SETPOINT};
 
 fn oberon(args: &[&str]) -> std::process::Output {
-    Command::new(OBERON).args(args).env("RUST_LOG", "warn").output().expect("run oberon")
+    Command::new(OBERON)
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .output()
+        .expect("run oberon")
 }
 
 #[tokio::test]
@@ -22,35 +26,68 @@ async fn status_json_lists_every_process_with_its_window() {
     sub.ready().await;
     for i in 0..50 {
         sampler
-            .publish(&HEADING, &oberon_protocol::payloads::Heading { heading: i as f64, sigma: 0.0 })
+            .publish(
+                &HEADING,
+                &oberon_protocol::payloads::Heading {
+                    heading: i as f64,
+                    sigma: 0.0,
+                },
+            )
             .await
             .expect("pub");
     }
     // Let one status tick sample the traffic.
     tokio::time::sleep(Duration::from_millis(1200)).await;
     let out = oberon(&["status", "--hub", &hub.addr, "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON document");
     let procs = doc["processes"].as_array().expect("processes array");
     let names: Vec<&str> = procs.iter().filter_map(|p| p["name"].as_str()).collect();
-    assert!(names.contains(&"sampler") && names.contains(&"pid"), "{names:?}");
+    assert!(
+        names.contains(&"sampler") && names.contains(&"pid"),
+        "{names:?}"
+    );
     for p in procs {
         for key in [
-            "name", "address", "since", "msgs_in_per_s", "msgs_out_per_s", "bytes_in_per_s",
-            "bytes_out_per_s", "drops", "subscriptions",
+            "name",
+            "address",
+            "since",
+            "msgs_in_per_s",
+            "msgs_out_per_s",
+            "bytes_in_per_s",
+            "bytes_out_per_s",
+            "drops",
+            "subscriptions",
         ] {
             assert!(p.get(key).is_some(), "process {} lacks {key}", p["name"]);
         }
     }
     let pid_row = procs.iter().find(|p| p["name"] == "pid").expect("pid row");
     let subs = pid_row["subscriptions"].as_array().expect("array");
-    assert!(subs.iter().any(|s| s["name"] == "HEADING" && s["source"] == "sampler"), "{subs:?}");
-    let sampler_row = procs.iter().find(|p| p["name"] == "sampler").expect("sampler row");
-    assert!(sampler_row["msgs_in_per_s_10s"].as_f64().expect("rate") > 0.0, "{sampler_row}");
+    assert!(
+        subs.iter()
+            .any(|s| s["name"] == "HEADING" && s["source"] == "sampler"),
+        "{subs:?}"
+    );
+    let sampler_row = procs
+        .iter()
+        .find(|p| p["name"] == "sampler")
+        .expect("sampler row");
+    assert!(
+        sampler_row["msgs_in_per_s_10s"].as_f64().expect("rate") > 0.0,
+        "{sampler_row}"
+    );
 
     let text = oberon(&["status", "--hub", &hub.addr]);
     let text = String::from_utf8_lossy(&text.stdout);
-    assert!(text.contains("sampler") && text.contains("HEADING@sampler"), "{text}");
+    assert!(
+        text.contains("sampler") && text.contains("HEADING@sampler"),
+        "{text}"
+    );
 }
 
 #[tokio::test]
@@ -64,7 +101,9 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
     pid_in.ready().await;
     within("spy joins", async {
         loop {
-            let s = oberon_protocol::client::Comms::connect(hub.opts("probe")).await.expect("probe");
+            let s = oberon_protocol::client::Comms::connect(hub.opts("probe"))
+                .await
+                .expect("probe");
             drop(s);
             let status = oberon(&["status", "--hub", &hub.addr, "--json"]);
             if String::from_utf8_lossy(&status.stdout).contains("\"spy-") {
@@ -74,14 +113,32 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
         }
     })
     .await;
-    let ok = oberon(&["pub", "--hub", &hub.addr, "PID_SETPOINT", "heading=1.5708", "mode=helm"]);
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
-    let typed = within("typed setpoint", pid_in.recv()).await.expect("open").expect("typed");
+    let ok = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "PID_SETPOINT",
+        "heading=1.5708",
+        "mode=helm",
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let typed = within("typed setpoint", pid_in.recv())
+        .await
+        .expect("open")
+        .expect("typed");
     assert_eq!(typed.value.heading, Some(1.5708));
     assert_eq!(typed.value.mode, Some(PidMode::Helm));
 
     let unknown = oberon(&["pub", "--hub", &hub.addr, "PID_NOTE", "text=hello", "n=3"]);
-    assert!(unknown.status.success(), "{}", String::from_utf8_lossy(&unknown.stderr));
+    assert!(
+        unknown.status.success(),
+        "{}",
+        String::from_utf8_lossy(&unknown.stderr)
+    );
 
     let lines: Vec<serde_json::Value> = tokio::task::spawn_blocking(move || {
         BufReader::new(stdout)
@@ -106,11 +163,31 @@ fn pub_names_a_missing_or_malformed_field() {
     assert!(!missing.status.success());
     let err = String::from_utf8_lossy(&missing.stderr);
     assert!(err.contains("HEADING") && err.contains("sigma"), "{err}");
-    let bad = oberon(&["pub", "--hub", &hub.addr, "THRUSTER_CMD", "port=fast", "starboard=0", "vertical=0"]);
+    let bad = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "THRUSTER_CMD",
+        "port=fast",
+        "starboard=0",
+        "vertical=0",
+    ]);
     assert!(!bad.status.success());
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(err.contains("THRUSTER_CMD") && err.contains("fast"), "{err}");
-    let unknown_dest = oberon(&["pub", "--hub", &hub.addr, "--to", "ghost", "HEADING", "heading=1", "sigma=0"]);
+    assert!(
+        err.contains("THRUSTER_CMD") && err.contains("fast"),
+        "{err}"
+    );
+    let unknown_dest = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "--to",
+        "ghost",
+        "HEADING",
+        "heading=1",
+        "sigma=0",
+    ]);
     assert!(!unknown_dest.status.success());
     assert!(String::from_utf8_lossy(&unknown_dest.stderr).contains("ghost"));
 }

@@ -62,7 +62,9 @@ pub enum HubError {
         #[source]
         source: std::io::Error,
     },
-    #[error("commhub: refusing to listen on non-loopback {addr} without a token (give --token-file)")]
+    #[error(
+        "commhub: refusing to listen on non-loopback {addr} without a token (give --token-file)"
+    )]
     TokenRequired { addr: String },
 }
 

@@ -34,7 +34,12 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
     }
     let (mut read_half, mut write_half) = stream.into_split();
     let mut buf = BytesMut::with_capacity(64 * 1024);
-    let hello = match tokio::time::timeout(HANDSHAKE_TIMEOUT, read_hello(&mut read_half, &mut buf, &config)).await {
+    let hello = match tokio::time::timeout(
+        HANDSHAKE_TIMEOUT,
+        read_hello(&mut read_half, &mut buf, &config),
+    )
+    .await
+    {
         Ok(Ok(hello)) => hello,
         Ok(Err((reason, message))) => {
             tracing::warn!(%address, "refused: {message}");
@@ -104,7 +109,10 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
 
 async fn refuse(write_half: &mut OwnedWriteHalf, reason: RefuseReason, message: String) {
     let mut out = BytesMut::new();
-    if (HelloReply::Refused { reason, message }).encode(&mut out).is_ok() {
+    if (HelloReply::Refused { reason, message })
+        .encode(&mut out)
+        .is_ok()
+    {
         let _ = write_half.write_all(&out).await;
     }
     let _ = write_half.shutdown().await;
@@ -126,7 +134,12 @@ async fn read_hello(
         match read_half.read_buf(buf).await {
             Ok(0) => return Err((RefuseReason::BadHello, "closed before hello".into())),
             Ok(_) => {}
-            Err(e) => return Err((RefuseReason::BadHello, format!("read failed before hello: {e}"))),
+            Err(e) => {
+                return Err((
+                    RefuseReason::BadHello,
+                    format!("read failed before hello: {e}"),
+                ))
+            }
         }
     };
     Hello::decode(&frame).map_err(|e| match e {
@@ -149,7 +162,10 @@ fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refusal> {
     if let Some(expected) = &config.token {
         let given = hello.token.as_deref().unwrap_or("");
         if !constant_time_eq(given.as_bytes(), expected.as_bytes()) {
-            return Err((RefuseReason::AuthFailed, "authentication failed: wrong or missing token".into()));
+            return Err((
+                RefuseReason::AuthFailed,
+                "authentication failed: wrong or missing token".into(),
+            ));
         }
     }
     if !is_process_name(&hello.name) || hello.name == HUB_SOURCE {
@@ -229,7 +245,10 @@ async fn write_loop(queue: &LinkQueue, mut write_half: OwnedWriteHalf) -> String
         }
         if batch.dropped > 0 {
             // The gap comes before the frames that survived it.
-            let _ = (Control::Dropped { count: batch.dropped }).encode(&mut out);
+            let _ = (Control::Dropped {
+                count: batch.dropped,
+            })
+            .encode(&mut out);
         }
         for frame in batch.frames.drain(..) {
             let result = if frame.len() >= DIRECT_WRITE {

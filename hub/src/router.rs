@@ -166,7 +166,11 @@ impl Router {
         address: String,
         queue: Arc<LinkQueue>,
     ) -> Result<LinkId, (RefuseReason, String)> {
-        if let Some(existing) = self.by_name.get(&hello.name).and_then(|id| self.links.get(id)) {
+        if let Some(existing) = self
+            .by_name
+            .get(&hello.name)
+            .and_then(|id| self.links.get(id))
+        {
             return Err((
                 RefuseReason::NameInUse,
                 format!(

@@ -71,7 +71,10 @@ impl RoutingTable {
         let mut links: Vec<LinkId> = self
             .filters
             .iter()
-            .filter(|(_, fs)| fs.iter().any(|f| glob_match(&f.name, name) && glob_match(&f.source, source)))
+            .filter(|(_, fs)| {
+                fs.iter()
+                    .any(|f| glob_match(&f.name, name) && glob_match(&f.source, source))
+            })
             .map(|(link, _)| *link)
             .collect();
         links.sort_unstable();

@@ -47,7 +47,14 @@ fn codec_bench(c: &mut Criterion) {
             n
         })
     });
-    let heading = codec::encode_to_vec(&Heading { heading: 1.0, sigma: 0.1 }, "p").expect("enc");
+    let heading = codec::encode_to_vec(
+        &Heading {
+            heading: 1.0,
+            sigma: 0.1,
+        },
+        "p",
+    )
+    .expect("enc");
     group.bench_function("decode_heading_payload_x1000", |b| {
         b.iter(|| {
             let mut sum = 0.0;

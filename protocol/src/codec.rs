@@ -20,7 +20,11 @@ pub enum CodecError {
     #[error("cannot decode {what}: {reason}")]
     Decode { what: &'static str, reason: String },
     #[error("{what} has {trailing} trailing bytes after {used} decoded")]
-    Trailing { what: &'static str, used: usize, trailing: usize },
+    Trailing {
+        what: &'static str,
+        used: usize,
+        trailing: usize,
+    },
 }
 
 /// Appends the encoding of `value` to `out`; returns the bytes written.
@@ -50,13 +54,17 @@ pub fn encode_to_vec<T: Serialize + ?Sized>(
 }
 
 /// Decodes exactly one value filling all of `bytes`.
-pub fn decode_exact<T: DeserializeOwned>(bytes: &[u8], what: &'static str) -> Result<T, CodecError> {
-    let (value, used) = bincode::serde::decode_from_slice::<T, _>(bytes, config()).map_err(|e| {
-        CodecError::Decode {
-            what,
-            reason: e.to_string(),
-        }
-    })?;
+pub fn decode_exact<T: DeserializeOwned>(
+    bytes: &[u8],
+    what: &'static str,
+) -> Result<T, CodecError> {
+    let (value, used) =
+        bincode::serde::decode_from_slice::<T, _>(bytes, config()).map_err(|e| {
+            CodecError::Decode {
+                what,
+                reason: e.to_string(),
+            }
+        })?;
     check_trailing(what, used, bytes.len())?;
     Ok(value)
 }

@@ -43,7 +43,10 @@ pub enum RefuseReason {
     NameInUse,
     BadName,
     /// The client speaks `client`, the hub `hub`.
-    ProtocolMismatch { client: u16, hub: u16 },
+    ProtocolMismatch {
+        client: u16,
+        hub: u16,
+    },
     AuthFailed,
     BadHello,
 }
@@ -65,16 +68,32 @@ pub enum HelloReply {
 /// Control frames exchanged after the handshake.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Control {
-    Subscribe { id: u32, name: String, source: String },
-    Unsubscribe { id: u32 },
+    Subscribe {
+        id: u32,
+        name: String,
+        source: String,
+    },
+    Unsubscribe {
+        id: u32,
+    },
     /// Asks the hub for a HUB_STATUS sent to the requester.
     StatusRequest,
-    Ping { nonce: u64 },
-    Pong { nonce: u64 },
+    Ping {
+        nonce: u64,
+    },
+    Pong {
+        nonce: u64,
+    },
     /// From the hub: a message the sender sent could not be delivered.
-    DeliveryError { seq: u64, dest: String, reason: String },
+    DeliveryError {
+        seq: u64,
+        dest: String,
+        reason: String,
+    },
     /// From the hub: this many frames for you were dropped since the last notice.
-    Dropped { count: u64 },
+    Dropped {
+        count: u64,
+    },
 }
 
 /// Why a handshake record was not accepted.
@@ -113,7 +132,9 @@ fn handshake_body(frame: &Frame) -> Result<&[u8], HandshakeError> {
     }
     let payload = frame.payload();
     if payload.len() < 6 || payload[..4] != MAGIC {
-        return Err(HandshakeError::BadMagic(payload.iter().take(4).copied().collect()));
+        return Err(HandshakeError::BadMagic(
+            payload.iter().take(4).copied().collect(),
+        ));
     }
     let peer = u16::from_le_bytes([payload[4], payload[5]]);
     if peer != PROTOCOL_VERSION {
@@ -147,7 +168,15 @@ impl HelloReply {
 
 /// Encodes a handshake frame with an arbitrary version, to test mismatches.
 #[doc(hidden)]
-pub fn encode_hello_with_version(out: &mut BytesMut, hello: &Hello, version: u16) -> Result<(), CodecError> {
+pub fn encode_hello_with_version(
+    out: &mut BytesMut,
+    hello: &Hello,
+    version: u16,
+) -> Result<(), CodecError> {
     let v = version.to_le_bytes();
-    frame::encode_control_with(out, &[MAGIC[0], MAGIC[1], MAGIC[2], MAGIC[3], v[0], v[1]], hello)
+    frame::encode_control_with(
+        out,
+        &[MAGIC[0], MAGIC[1], MAGIC[2], MAGIC[3], v[0], v[1]],
+        hello,
+    )
 }

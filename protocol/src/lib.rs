@@ -17,7 +17,7 @@ pub mod payloads;
 pub mod topic;
 
 pub use client::{
-    CommsEvent, Comms, ConnectError, Message, Options, PublishError, RawMessage, RawSubscription,
+    Comms, CommsEvent, ConnectError, Message, Options, PublishError, RawMessage, RawSubscription,
     RecvError, Subscription, DEFAULT_HUB,
 };
 pub use control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};

@@ -3,8 +3,12 @@
 
 use bytes::BytesMut;
 use oberon_protocol::codec::{self, CodecError};
-use oberon_protocol::control::{Control, HandshakeError, Hello, HelloReply, Overflow, RefuseReason};
-use oberon_protocol::frame::{encode_message, message_frame, split_all, split_frame, Frame, FrameError};
+use oberon_protocol::control::{
+    Control, HandshakeError, Hello, HelloReply, Overflow, RefuseReason,
+};
+use oberon_protocol::frame::{
+    encode_message, message_frame, split_all, split_frame, Frame, FrameError,
+};
 use oberon_protocol::payloads::{self, Heading, LandmarkObs, SonarPing};
 use oberon_protocol::{HeaderRef, Payload};
 use proptest::prelude::*;
@@ -25,10 +29,15 @@ fn header<'a>(name: &'a str, source: &'a str, dest: Option<&'a str>, seq: u64) -
 #[test]
 fn a_message_frame_round_trips() {
     let h = header("HEADING", "sampler", Some("vsi"), 7);
-    let value = Heading { heading: 1.25, sigma: 0.5 };
+    let value = Heading {
+        heading: 1.25,
+        sigma: 0.5,
+    };
     let frame = message_frame(&h, &value).expect("encode");
     let mut buf = BytesMut::from(&frame.as_bytes()[..]);
-    let back = split_frame(&mut buf, MAX).expect("valid").expect("complete");
+    let back = split_frame(&mut buf, MAX)
+        .expect("valid")
+        .expect("complete");
     assert!(buf.is_empty());
     assert_eq!(back.header().expect("header"), h);
     let decoded: Heading = codec::decode_exact(back.payload(), "payload").expect("payload");
@@ -37,7 +46,8 @@ fn a_message_frame_round_trips() {
 
 #[test]
 fn an_incomplete_frame_is_not_an_error_and_grows_nothing_early() {
-    let frame = message_frame(&header("HEADING", "sampler", None, 1), &Heading::default()).expect("enc");
+    let frame =
+        message_frame(&header("HEADING", "sampler", None, 1), &Heading::default()).expect("enc");
     let bytes = frame.as_bytes();
     for cut in 0..bytes.len() {
         let mut buf = BytesMut::from(&bytes[..cut]);
@@ -52,9 +62,16 @@ fn a_huge_length_is_rejected_before_any_allocation() {
     let before = buf.capacity();
     assert_eq!(
         split_frame(&mut buf, MAX),
-        Err(FrameError::TooLarge { len: u32::MAX as usize, max: MAX })
+        Err(FrameError::TooLarge {
+            len: u32::MAX as usize,
+            max: MAX
+        })
     );
-    assert_eq!(buf.capacity(), before, "no buffer growth for a hostile length");
+    assert_eq!(
+        buf.capacity(),
+        before,
+        "no buffer growth for a hostile length"
+    );
 }
 
 #[test]
@@ -63,9 +80,15 @@ fn a_header_length_past_the_frame_and_a_too_short_frame_are_rejected() {
     buf.extend_from_slice(&4u32.to_le_bytes());
     buf.extend_from_slice(&100u16.to_le_bytes());
     buf.extend_from_slice(&[0, 0]);
-    assert!(matches!(split_frame(&mut buf, MAX), Err(FrameError::HeaderOverrun { .. })));
+    assert!(matches!(
+        split_frame(&mut buf, MAX),
+        Err(FrameError::HeaderOverrun { .. })
+    ));
     let mut short = BytesMut::from(&1u32.to_le_bytes()[..]);
-    assert!(matches!(split_frame(&mut short, MAX), Err(FrameError::TooShort { len: 1 })));
+    assert!(matches!(
+        split_frame(&mut short, MAX),
+        Err(FrameError::TooShort { len: 1 })
+    ));
 }
 
 #[test]
@@ -108,26 +131,41 @@ fn wrong_magic_and_wrong_version_are_named() {
     let mut bad = good.clone();
     bad[6] = b'X';
     let frame = Frame::from_wire(bad.freeze(), MAX).expect("frame");
-    assert!(matches!(Hello::decode(&frame), Err(HandshakeError::BadMagic(_))));
+    assert!(matches!(
+        Hello::decode(&frame),
+        Err(HandshakeError::BadMagic(_))
+    ));
 
     let mut v2 = BytesMut::new();
     oberon_protocol::control::encode_hello_with_version(&mut v2, &hello, 2).expect("enc");
     let frame = Frame::from_wire(v2.freeze(), MAX).expect("frame");
-    assert_eq!(Hello::decode(&frame), Err(HandshakeError::Version { peer: 2, ours: 1 }));
+    assert_eq!(
+        Hello::decode(&frame),
+        Err(HandshakeError::Version { peer: 2, ours: 1 })
+    );
 
-    let message = message_frame(&header("HEADING", "sampler", None, 1), &Heading::default()).expect("enc");
+    let message =
+        message_frame(&header("HEADING", "sampler", None, 1), &Heading::default()).expect("enc");
     assert_eq!(Hello::decode(&message), Err(HandshakeError::NotControl));
 }
 
 #[test]
 fn control_frames_and_replies_round_trip() {
     let controls = [
-        Control::Subscribe { id: 3, name: "HEAD*".into(), source: "sampler".into() },
+        Control::Subscribe {
+            id: 3,
+            name: "HEAD*".into(),
+            source: "sampler".into(),
+        },
         Control::Unsubscribe { id: 3 },
         Control::StatusRequest,
         Control::Ping { nonce: 99 },
         Control::Pong { nonce: 99 },
-        Control::DeliveryError { seq: 5, dest: "vsi".into(), reason: "gone".into() },
+        Control::DeliveryError {
+            seq: 5,
+            dest: "vsi".into(),
+            reason: "gone".into(),
+        },
         Control::Dropped { count: 12 },
     ];
     let mut buf = BytesMut::new();
@@ -135,9 +173,15 @@ fn control_frames_and_replies_round_trip() {
         c.encode(&mut buf).expect("enc");
     }
     let frames = split_all(&mut buf, MAX).expect("valid");
-    let back: Vec<Control> = frames.iter().map(|f| Control::decode(f).expect("dec")).collect();
+    let back: Vec<Control> = frames
+        .iter()
+        .map(|f| Control::decode(f).expect("dec"))
+        .collect();
     assert_eq!(back, controls);
-    let reply = HelloReply::Refused { reason: RefuseReason::NameInUse, message: "taken".into() };
+    let reply = HelloReply::Refused {
+        reason: RefuseReason::NameInUse,
+        message: "taken".into(),
+    };
     let mut buf = BytesMut::new();
     reply.encode(&mut buf).expect("enc");
     let frame = split_frame(&mut buf, MAX).expect("ok").expect("complete");
@@ -152,25 +196,107 @@ fn every_registered_message_round_trips_through_json() {
     }
     let samples: Vec<(&str, serde_json::Value)> = vec![
         ("SIM_TRUTH", json(SimTruth::default())),
-        ("SIM_WORLD", json(SimWorld { pool_length: 50.0, pool_width: 20.0, landmarks: vec![WorldLandmark { id: 1, x: 2.0, y: 3.0 }] })),
+        (
+            "SIM_WORLD",
+            json(SimWorld {
+                pool_length: 50.0,
+                pool_width: 20.0,
+                landmarks: vec![WorldLandmark {
+                    id: 1,
+                    x: 2.0,
+                    y: 3.0,
+                }],
+            }),
+        ),
         ("YAW_RATE", json(YawRate::default())),
         ("HEADING", json(Heading::default())),
         ("DEPTH", json(Depth::default())),
-        ("SONAR_PING", json(SonarPing { bearing: 0.1, max_range: 20.0, bins: vec![1, 2, 3] })),
+        (
+            "SONAR_PING",
+            json(SonarPing {
+                bearing: 0.1,
+                max_range: 20.0,
+                bins: vec![1, 2, 3],
+            }),
+        ),
         ("PRINCIPAL_RETURN", json(PrincipalReturn::default())),
-        ("LANDMARK_OBS", json(LandmarkObs { label: Some(2), ..LandmarkObs::default() })),
-        ("VSI_QUERY", json(VsiQuery { variable: "HEADING".into() })),
-        ("VSI_REPLY", json(VsiReply { payload: vec![9, 8], ..VsiReply::default() })),
-        ("PID_SETPOINT", json(PidSetpoint { heading: Some(1.0), mode: Some(PidMode::Helm), ..PidSetpoint::default() })),
-        ("PID_GAINS", json(PidGains { axis: PidAxis::Depth, kp: 1.0, ki: 0.1, kd: 0.0 })),
+        (
+            "LANDMARK_OBS",
+            json(LandmarkObs {
+                label: Some(2),
+                ..LandmarkObs::default()
+            }),
+        ),
+        (
+            "VSI_QUERY",
+            json(VsiQuery {
+                variable: "HEADING".into(),
+            }),
+        ),
+        (
+            "VSI_REPLY",
+            json(VsiReply {
+                payload: vec![9, 8],
+                ..VsiReply::default()
+            }),
+        ),
+        (
+            "PID_SETPOINT",
+            json(PidSetpoint {
+                heading: Some(1.0),
+                mode: Some(PidMode::Helm),
+                ..PidSetpoint::default()
+            }),
+        ),
+        (
+            "PID_GAINS",
+            json(PidGains {
+                axis: PidAxis::Depth,
+                kp: 1.0,
+                ki: 0.1,
+                kd: 0.0,
+            }),
+        ),
         ("THRUSTER_CMD", json(ThrusterCmd::default())),
-        ("PID_STATUS", json(PidStatus { stopped: Some("stale".into()), ..PidStatus::default() })),
-        ("MAP_RELATIVE", json(MapRelative { constrained: vec![RelativeState::default()], ..MapRelative::default() })),
-        ("MAP_ABSOLUTE", json(MapAbsolute { filter: MapFilter::Gpf, landmarks: vec![AbsoluteLandmark::default()] })),
-        ("VEHICLE_POSE", json(VehiclePose { filter: MapFilter::Amf, x: 1.0, y: 2.0, cov: [1.0, 0.0, 0.0, 1.0] })),
+        (
+            "PID_STATUS",
+            json(PidStatus {
+                stopped: Some("stale".into()),
+                ..PidStatus::default()
+            }),
+        ),
+        (
+            "MAP_RELATIVE",
+            json(MapRelative {
+                constrained: vec![RelativeState::default()],
+                ..MapRelative::default()
+            }),
+        ),
+        (
+            "MAP_ABSOLUTE",
+            json(MapAbsolute {
+                filter: MapFilter::Gpf,
+                landmarks: vec![AbsoluteLandmark::default()],
+            }),
+        ),
+        (
+            "VEHICLE_POSE",
+            json(VehiclePose {
+                filter: MapFilter::Amf,
+                x: 1.0,
+                y: 2.0,
+                cov: [1.0, 0.0, 0.0, 1.0],
+            }),
+        ),
         ("HUB_PROCESS_JOINED", json(HubProcessJoined::default())),
         ("HUB_PROCESS_LEFT", json(HubProcessLeft::default())),
-        ("HUB_STATUS", json(HubStatus { processes: vec![ProcessStatus::default()], ..HubStatus::default() })),
+        (
+            "HUB_STATUS",
+            json(HubStatus {
+                processes: vec![ProcessStatus::default()],
+                ..HubStatus::default()
+            }),
+        ),
         ("LOGGER_STATUS", json(LoggerStatus::default())),
         ("PLAYBACK_STATUS", json(PlaybackStatus::default())),
     ];
@@ -178,7 +304,8 @@ fn every_registered_message_round_trips_through_json() {
     assert_eq!(samples.len(), MESSAGES.len());
     for (name, sample) in samples {
         let info = message_info(name).unwrap_or_else(|| panic!("{name} is registered"));
-        let bytes = (info.codec.from_json)(sample.clone()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let bytes =
+            (info.codec.from_json)(sample.clone()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let back = (info.codec.to_json)(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(back, sample, "{name}");
     }

@@ -65,7 +65,9 @@ impl Hub {
         let mut proc = Proc::spawn(&full);
         let stdout = proc.child.stdout.take().expect("stdout");
         let mut line = String::new();
-        BufReader::new(stdout).read_line(&mut line).expect("hub output");
+        BufReader::new(stdout)
+            .read_line(&mut line)
+            .expect("hub output");
         let addr = line
             .trim()
             .strip_prefix("commhub listening on ")

@@ -21,9 +21,17 @@ pub enum ConnectError {
         message: String,
     },
     #[error("{name}: handshake with the hub at {hub} failed: {reason}")]
-    Handshake { name: String, hub: String, reason: String },
+    Handshake {
+        name: String,
+        hub: String,
+        reason: String,
+    },
     #[error("{name}: no handshake answer from the hub at {hub} within {secs} s")]
-    Timeout { name: String, hub: String, secs: u64 },
+    Timeout {
+        name: String,
+        hub: String,
+        secs: u64,
+    },
     #[error("bad process name {0:?}: must be [a-z0-9_-]{{1,32}}")]
     BadName(String),
 }

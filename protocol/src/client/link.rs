@@ -38,26 +38,28 @@ pub(crate) async fn establish(inner: &Inner) -> Result<TcpStream, ConnectError> 
             overflow: opts.overflow,
         };
         let mut out = BytesMut::new();
-        hello.encode(&mut out).map_err(|e| ConnectError::Handshake {
-            name: opts.name.clone(),
-            hub: opts.hub.clone(),
-            reason: e.to_string(),
-        })?;
+        hello
+            .encode(&mut out)
+            .map_err(|e| ConnectError::Handshake {
+                name: opts.name.clone(),
+                hub: opts.hub.clone(),
+                reason: e.to_string(),
+            })?;
         stream.write_all(&out).await.map_err(io_err)?;
-        let frame = read_one_frame(&mut stream, opts.max_frame).await.map_err(|reason| {
-            ConnectError::Handshake {
+        let frame = read_one_frame(&mut stream, opts.max_frame)
+            .await
+            .map_err(|reason| ConnectError::Handshake {
                 name: opts.name.clone(),
                 hub: opts.hub.clone(),
                 reason,
-            }
-        })?;
+            })?;
         let reply = HelloReply::decode(&frame).map_err(|e| ConnectError::Handshake {
             name: opts.name.clone(),
             hub: opts.hub.clone(),
             reason: match e {
-                crate::control::HandshakeError::Version { peer, ours } if peer < ours => format!(
-                    "the hub speaks protocol {peer}, this client {ours}: upgrade the hub"
-                ),
+                crate::control::HandshakeError::Version { peer, ours } if peer < ours => {
+                    format!("the hub speaks protocol {peer}, this client {ours}: upgrade the hub")
+                }
                 crate::control::HandshakeError::Version { peer, ours } => format!(
                     "the hub speaks protocol {peer}, this client {ours}: upgrade this client"
                 ),
@@ -211,7 +213,9 @@ fn handle_control(inner: &Inner, frame: &Frame) {
         }
         Control::DeliveryError { seq, dest, reason } => {
             tracing::debug!(process = %inner.opts.name, seq, %dest, %reason, "delivery error");
-            let _ = inner.events.send(CommsEvent::DeliveryError { seq, dest, reason });
+            let _ = inner
+                .events
+                .send(CommsEvent::DeliveryError { seq, dest, reason });
         }
         Control::Subscribe { .. } | Control::Unsubscribe { .. } | Control::StatusRequest => {
             tracing::warn!(process = %inner.opts.name, "unexpected control frame from hub: {control:?}");

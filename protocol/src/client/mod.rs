@@ -42,11 +42,19 @@ use outbox::Outbox;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum CommsEvent {
     Connected,
-    Disconnected { reason: String },
+    Disconnected {
+        reason: String,
+    },
     /// The hub dropped this many frames for us (our queue was full).
-    Dropped { count: u64 },
+    Dropped {
+        count: u64,
+    },
     /// A message we sent could not be delivered.
-    DeliveryError { seq: u64, dest: String, reason: String },
+    DeliveryError {
+        seq: u64,
+        dest: String,
+        reason: String,
+    },
 }
 
 #[derive(Debug)]
@@ -169,7 +177,11 @@ impl Comms {
     }
 
     /// Broadcasts `value` to every process whose filters match. Returns its seq.
-    pub async fn publish<T: Payload>(&self, topic: &Topic<T>, value: &T) -> Result<u64, PublishError> {
+    pub async fn publish<T: Payload>(
+        &self,
+        topic: &Topic<T>,
+        value: &T,
+    ) -> Result<u64, PublishError> {
         self.send(topic, None, value).await
     }
 
@@ -264,7 +276,11 @@ impl Comms {
     }
 
     /// Sends a frame rebuilt with `header` and the payload bytes.
-    pub async fn send_with_header(&self, header: &HeaderRef<'_>, payload: &[u8]) -> Result<(), PublishError> {
+    pub async fn send_with_header(
+        &self,
+        header: &HeaderRef<'_>,
+        payload: &[u8],
+    ) -> Result<(), PublishError> {
         let result = self
             .inner()
             .outbox
@@ -410,9 +426,9 @@ async fn supervise(inner: Arc<Inner>, first: tokio::net::TcpStream) {
                     stream = Some(s);
                     break;
                 }
-                Err(ConnectError::Refused { reason, message, .. })
-                    if !matches!(reason, RefuseReason::NameInUse) =>
-                {
+                Err(ConnectError::Refused {
+                    reason, message, ..
+                }) if !matches!(reason, RefuseReason::NameInUse) => {
                     tracing::error!(process = %inner.opts.name, "hub refused reconnect: {message}");
                     inner.outbox.close();
                     return;

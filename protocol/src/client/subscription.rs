@@ -202,12 +202,13 @@ fn decode_typed<T: Payload>(process: &str, frame: &Frame) -> Result<Message<T>, 
             type_name: T::TYPE_NAME,
         });
     }
-    let value = codec::decode_exact::<T>(frame.payload(), "payload").map_err(|e| RecvError::Decode {
-        process: process.to_owned(),
-        name: header.name.to_owned(),
-        source_name: header.source.to_owned(),
-        reason: e.to_string(),
-    })?;
+    let value =
+        codec::decode_exact::<T>(frame.payload(), "payload").map_err(|e| RecvError::Decode {
+            process: process.to_owned(),
+            name: header.name.to_owned(),
+            source_name: header.source.to_owned(),
+            reason: e.to_string(),
+        })?;
     Ok(Message {
         header: header.to_owned_header(),
         value,

@@ -10,7 +10,11 @@ mod runtime;
 use clap::{Parser, Subcommand};
 
 #[derive(Debug, Parser)]
-#[command(name = "oberon", version, about = "OberonSuite: the CommHub and the vehicle's processes")]
+#[command(
+    name = "oberon",
+    version,
+    about = "OberonSuite: the CommHub and the vehicle's processes"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -24,7 +24,9 @@ pub(crate) fn report<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
 }
 
 async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result<Comms> {
-    let mut opts = Options::new(name, &args.hub).reconnect(false).outbox_bytes(4 << 20);
+    let mut opts = Options::new(name, &args.hub)
+        .reconnect(false)
+        .outbox_bytes(4 << 20);
     if big_queue {
         opts = opts.queue(1 << 22, 1 << 30).subscription_capacity(1 << 16);
     }
@@ -74,7 +76,9 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
             }
         }
         let (p50, p99) = one_way_us(&mut rtts);
-        report(&serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}))?;
+        report(
+            &serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}),
+        )?;
     }
     comms
         .publish_raw("BENCH_STOP", Some("bench-echo"), RAW, &[])

@@ -133,7 +133,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 }
             }
             Pattern::Throughput | Pattern::Fanout => {
-                let subscribers = if pattern == Pattern::Fanout { args.subscribers } else { 1 };
+                let subscribers = if pattern == Pattern::Fanout {
+                    args.subscribers
+                } else {
+                    1
+                };
                 if hub {
                     results.push(flood_hub(&args, subscribers)?);
                 }
@@ -145,7 +149,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "results": results }))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "results": results }))?
+        );
     } else {
         print_table(&results);
     }
@@ -165,7 +172,11 @@ fn latency_record(transport: &str, line: &serde_json::Value) -> anyhow::Result<B
 }
 
 fn sizes_arg(args: &BenchArgs) -> String {
-    args.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(",")
+    args.sizes
+        .iter()
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 fn latency_hub(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
@@ -175,7 +186,14 @@ fn latency_hub(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
     children.wait_ready(echo)?;
     let ping = children.role(
         Role::Ping,
-        &["--hub", &hub, "--sizes", &sizes_arg(args), "--iterations", &args.iterations.to_string()],
+        &[
+            "--hub",
+            &hub,
+            "--sizes",
+            &sizes_arg(args),
+            "--iterations",
+            &args.iterations.to_string(),
+        ],
     )?;
     children
         .json_lines(ping)?
@@ -191,7 +209,14 @@ fn latency_zenoh(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
     children.wait_ready(echo)?;
     let ping = children.role(
         Role::ZenohPing,
-        &["--endpoint", &endpoint, "--sizes", &sizes_arg(args), "--iterations", &args.iterations.to_string()],
+        &[
+            "--endpoint",
+            &endpoint,
+            "--sizes",
+            &sizes_arg(args),
+            "--iterations",
+            &args.iterations.to_string(),
+        ],
     )?;
     children
         .json_lines(ping)?
@@ -238,7 +263,14 @@ fn flood_hub(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResult
     }
     let flood = children.role(
         Role::Flood,
-        &["--hub", &hub, "--count", &args.count.to_string(), "--size", &args.size.to_string()],
+        &[
+            "--hub",
+            &hub,
+            "--count",
+            &args.count.to_string(),
+            "--size",
+            &args.size.to_string(),
+        ],
     )?;
     children.json_lines(flood)?;
     let reports = sink_reports(&mut children, sinks)?;
@@ -251,15 +283,22 @@ fn flood_zenoh(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResu
     let flood = children.role(
         Role::ZenohFlood,
         &[
-            "--endpoint", &endpoint,
-            "--count", &args.count.to_string(),
-            "--size", &args.size.to_string(),
-            "--peers", &subscribers.to_string(),
+            "--endpoint",
+            &endpoint,
+            "--count",
+            &args.count.to_string(),
+            "--size",
+            &args.size.to_string(),
+            "--peers",
+            &subscribers.to_string(),
         ],
     )?;
     let mut sinks = Vec::new();
     for id in 0..subscribers {
-        let sink = children.role(Role::ZenohSink, &["--endpoint", &endpoint, "--id", &id.to_string()])?;
+        let sink = children.role(
+            Role::ZenohSink,
+            &["--endpoint", &endpoint, "--id", &id.to_string()],
+        )?;
         children.wait_ready(sink)?;
         sinks.push(sink);
     }
@@ -269,7 +308,10 @@ fn flood_zenoh(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResu
 }
 
 fn print_table(results: &[BenchResult]) {
-    println!("{:<11} {:<6} {:>8} {:>9} {:>9} {:>14} {:>8}", "pattern", "via", "bytes", "p50 us", "p99 us", "msgs/s", "lost");
+    println!(
+        "{:<11} {:<6} {:>8} {:>9} {:>9} {:>14} {:>8}",
+        "pattern", "via", "bytes", "p50 us", "p99 us", "msgs/s", "lost"
+    );
     for r in results {
         let rate = r.msgs_per_s.or(r.deliveries_per_s);
         println!(

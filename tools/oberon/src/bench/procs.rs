@@ -18,14 +18,18 @@ impl Children {
         let exe = std::env::current_exe().context("cannot find the oberon binary")?;
         let mut child = Command::new(exe)
             .args(args)
-            .env("RUST_LOG", std::env::var("RUST_LOG").unwrap_or_else(|_| "warn".into()))
+            .env(
+                "RUST_LOG",
+                std::env::var("RUST_LOG").unwrap_or_else(|_| "warn".into()),
+            )
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
             .with_context(|| format!("cannot start {label}"))?;
         let stdout = child.stdout.take().context("child stdout")?;
-        self.procs.push((label, child, BufReader::new(stdout).lines()));
+        self.procs
+            .push((label, child, BufReader::new(stdout).lines()));
         Ok(self.procs.len() - 1)
     }
 
@@ -59,7 +63,11 @@ impl Children {
 
     pub fn wait_ready(&mut self, i: usize) -> anyhow::Result<()> {
         let line = self.next_line(i)?;
-        anyhow::ensure!(line == "ready", "{}: expected ready, got {line:?}", self.procs[i].0);
+        anyhow::ensure!(
+            line == "ready",
+            "{}: expected ready, got {line:?}",
+            self.procs[i].0
+        );
         Ok(())
     }
 
@@ -72,7 +80,10 @@ impl Children {
             if line == "ready" {
                 continue;
             }
-            out.push(serde_json::from_str(&line).with_context(|| format!("{label}: bad output {line:?}"))?);
+            out.push(
+                serde_json::from_str(&line)
+                    .with_context(|| format!("{label}: bad output {line:?}"))?,
+            );
         }
         let status = child.wait()?;
         anyhow::ensure!(status.success(), "{label} failed: {status}");

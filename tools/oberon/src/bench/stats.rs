@@ -51,7 +51,11 @@ pub struct SinkReport {
 /// Deliveries per second over the union of the sinks' receive windows.
 pub fn aggregate_rate(reports: &[SinkReport]) -> (u64, f64) {
     let received: u64 = reports.iter().map(|r| r.received).sum();
-    let first = reports.iter().filter(|r| r.received > 0).map(|r| r.first_ns).min();
+    let first = reports
+        .iter()
+        .filter(|r| r.received > 0)
+        .map(|r| r.first_ns)
+        .min();
     let last = reports.iter().map(|r| r.last_ns).max();
     match (first, last) {
         (Some(f), Some(l)) if l > f => (received, received as f64 / ((l - f) as f64 / 1e9)),
@@ -76,8 +80,16 @@ mod tests {
     #[test]
     fn rate_over_union_of_windows() {
         let r = [
-            SinkReport { received: 500, first_ns: 1_000_000_000, last_ns: 1_500_000_000 },
-            SinkReport { received: 500, first_ns: 1_100_000_000, last_ns: 2_000_000_000 },
+            SinkReport {
+                received: 500,
+                first_ns: 1_000_000_000,
+                last_ns: 1_500_000_000,
+            },
+            SinkReport {
+                received: 500,
+                first_ns: 1_100_000_000,
+                last_ns: 2_000_000_000,
+            },
         ];
         let (n, rate) = aggregate_rate(&r);
         assert_eq!(n, 1000);

@@ -75,7 +75,10 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
     let deadline = Instant::now() + Duration::from_secs(10);
     loop {
         ping.put(vec![1u8]).await.map_err(zerr)?;
-        if tokio::time::timeout(Duration::from_millis(100), pongs.recv_async()).await.is_ok() {
+        if tokio::time::timeout(Duration::from_millis(100), pongs.recv_async())
+            .await
+            .is_ok()
+        {
             break;
         }
         anyhow::ensure!(Instant::now() < deadline, "zenoh echo never answered");
@@ -97,7 +100,9 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
             }
         }
         let (p50, p99) = one_way_us(&mut rtts);
-        report(&serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}))?;
+        report(
+            &serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}),
+        )?;
     }
     ping.put(Vec::<u8>::new()).await.map_err(zerr)?;
     tokio::time::sleep(Duration::from_millis(100)).await;
@@ -159,11 +164,21 @@ pub async fn flood(args: RoleArgs) -> anyhow::Result<()> {
     let mut seen = HashSet::new();
     let deadline = Instant::now() + Duration::from_secs(20);
     while seen.len() < args.peers {
-        session.put("oberon/bench/hello", vec![1u8]).await.map_err(zerr)?;
-        while let Ok(Ok(sample)) = tokio::time::timeout(Duration::from_millis(20), acks.recv_async()).await {
+        session
+            .put("oberon/bench/hello", vec![1u8])
+            .await
+            .map_err(zerr)?;
+        while let Ok(Ok(sample)) =
+            tokio::time::timeout(Duration::from_millis(20), acks.recv_async()).await
+        {
             seen.insert(sample.key_expr().as_str().to_owned());
         }
-        anyhow::ensure!(Instant::now() < deadline, "only {} of {} zenoh sinks answered", seen.len(), args.peers);
+        anyhow::ensure!(
+            Instant::now() < deadline,
+            "only {} of {} zenoh sinks answered",
+            seen.len(),
+            args.peers
+        );
     }
     // Let the data route settle on every sink before timing.
     tokio::time::sleep(Duration::from_millis(200)).await;

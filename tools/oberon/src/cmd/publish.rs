@@ -43,7 +43,8 @@ pub fn parse_fields(fields: &[String]) -> anyhow::Result<Vec<(String, String)>> 
 pub fn fields_to_json(pairs: &[(String, String)]) -> anyhow::Result<serde_json::Value> {
     let mut root = serde_json::Map::new();
     for (key, raw) in pairs {
-        let value = serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.clone()));
+        let value =
+            serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.clone()));
         let mut parts: Vec<&str> = key.split('.').collect();
         let last = parts.pop().unwrap_or_default();
         let mut node = &mut root;
@@ -51,9 +52,9 @@ pub fn fields_to_json(pairs: &[(String, String)]) -> anyhow::Result<serde_json::
             let entry = node
                 .entry(part.to_owned())
                 .or_insert_with(|| serde_json::Value::Object(serde_json::Map::new()));
-            node = entry
-                .as_object_mut()
-                .with_context(|| format!("field {key:?}: {part:?} is set both as a value and a record"))?;
+            node = entry.as_object_mut().with_context(|| {
+                format!("field {key:?}: {part:?} is set both as a value and a record")
+            })?;
         }
         if node.insert(last.to_owned(), value).is_some() {
             bail!("field {key:?} given twice");
@@ -82,10 +83,16 @@ pub fn encode_payload(name: &str, pairs: &[(String, String)]) -> anyhow::Result<
 }
 
 pub fn run(args: PubArgs) -> anyhow::Result<()> {
-    let name = args.as_name.clone().unwrap_or_else(|| super::tool_name("pub"));
+    let name = args
+        .as_name
+        .clone()
+        .unwrap_or_else(|| super::tool_name("pub"));
     let _log = crate::logging::init(&name);
     if !names::is_message_name(&args.name) {
-        bail!("bad message name {:?}: must be [A-Z0-9_]{{1,64}}", args.name);
+        bail!(
+            "bad message name {:?}: must be [A-Z0-9_]{{1,64}}",
+            args.name
+        );
     }
     let pairs = parse_fields(&args.fields)?;
     let (schema, payload) = encode_payload(&args.name, &pairs)?;
@@ -123,15 +130,20 @@ mod tests {
 
     #[test]
     fn known_name_encodes_its_type() {
-        let (schema, _) = encode_payload("PID_SETPOINT", &pairs(&["heading=1.57", "mode=helm"])).expect("ok");
+        let (schema, _) =
+            encode_payload("PID_SETPOINT", &pairs(&["heading=1.57", "mode=helm"])).expect("ok");
         assert_eq!(schema, oberon_protocol::payloads::PidSetpoint::SCHEMA);
     }
 
     #[test]
     fn missing_or_malformed_field_is_named() {
-        let e = encode_payload("HEADING", &pairs(&["heading=1"])).unwrap_err().to_string();
+        let e = encode_payload("HEADING", &pairs(&["heading=1"]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("sigma"), "{e}");
-        let e = encode_payload("HEADING", &pairs(&["heading=abc", "sigma=0"])).unwrap_err().to_string();
+        let e = encode_payload("HEADING", &pairs(&["heading=abc", "sigma=0"]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("HEADING"), "{e}");
         assert!(parse_fields(&["novalue".into()]).is_err());
     }

@@ -124,7 +124,12 @@ async fn spy(args: SpyArgs, opts: oberon_protocol::Options) -> anyhow::Result<()
         let elapsed = started.elapsed().as_secs_f64().max(1e-9);
         let _ = writeln!(stdout, "--- {seen} messages in {elapsed:.1} s");
         for (name, r) in &rates {
-            let _ = writeln!(stdout, "{name:<24} {:>8} msgs {:>9.1}/s", r.total, r.total as f64 / elapsed);
+            let _ = writeln!(
+                stdout,
+                "{name:<24} {:>8} msgs {:>9.1}/s",
+                r.total,
+                r.total as f64 / elapsed
+            );
         }
     }
     Ok(())
