@@ -389,7 +389,7 @@ async fn a_protocol_mismatch_says_which_side_to_upgrade() {
 
 #[tokio::test]
 async fn a_peer_that_stops_answering_pings_is_dropped() {
-    let hub = Hub::start_with(&["--listen", "127.0.0.1:0", "--ping-timeout", "1"]);
+    let hub = Hub::start_with(&["--listen", "127.0.0.1:0", "--ping-timeout", "2"]);
     let watcher = Comms::connect(hub.opts("watcher")).await.expect("connect");
     let mut left = watcher.subscribe(&HUB_PROCESS_LEFT);
     left.ready().await;

@@ -8,6 +8,7 @@ use bytes::BytesMut;
 use oberon_protocol::control::{Control, HandshakeError, Hello, HelloReply, RefuseReason};
 use oberon_protocol::frame::{split_frame, Frame};
 use oberon_protocol::names::{is_process_name, HUB_SOURCE};
+use oberon_protocol::net::write_all_shared;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
@@ -88,12 +89,14 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
         Ok(()) => write_half.write_all(&out).await.map_err(|e| e.to_string()),
         Err(e) => Err(e.to_string()),
     };
+    let write_half = Arc::new(write_half);
     let (reason, incident) = match written {
         Err(e) => (format!("cannot send welcome: {e}"), false),
         Ok(()) => {
+            queue.attach(write_half.clone());
             tokio::select! {
                 r = read_loop(link, read_half, buf, &config, &events) => r,
-                r = write_loop(&queue, write_half) => (r, false),
+                r = write_loop(&queue, &write_half) => (r, false),
             }
         }
     };
@@ -235,13 +238,17 @@ async fn read_loop(
     }
 }
 
-async fn write_loop(queue: &LinkQueue, mut write_half: OwnedWriteHalf) -> String {
+async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
     let mut batch = Batch::default();
     let mut out = BytesMut::with_capacity(COALESCE);
     loop {
         if let Err(reason) = queue.take(&mut batch).await {
-            let _ = write_half.shutdown().await;
             return reason;
+        }
+        if let Some(tail) = batch.partial.take() {
+            if let Err(e) = write_all_shared(write_half, &tail).await {
+                return format!("write failed: {e}");
+            }
         }
         if batch.dropped > 0 {
             // The gap comes before the frames that survived it.
@@ -252,14 +259,14 @@ async fn write_loop(queue: &LinkQueue, mut write_half: OwnedWriteHalf) -> String
         }
         for frame in batch.frames.drain(..) {
             let result = if frame.len() >= DIRECT_WRITE {
-                match flush(&mut write_half, &mut out).await {
-                    Ok(()) => write_half.write_all(&frame).await,
+                match flush(write_half, &mut out).await {
+                    Ok(()) => write_all_shared(write_half, &frame).await,
                     Err(e) => Err(e),
                 }
             } else {
                 out.extend_from_slice(&frame);
                 if out.len() >= COALESCE {
-                    flush(&mut write_half, &mut out).await
+                    flush(write_half, &mut out).await
                 } else {
                     Ok(())
                 }
@@ -268,15 +275,16 @@ async fn write_loop(queue: &LinkQueue, mut write_half: OwnedWriteHalf) -> String
                 return format!("write failed: {e}");
             }
         }
-        if let Err(e) = flush(&mut write_half, &mut out).await {
+        if let Err(e) = flush(write_half, &mut out).await {
             return format!("write failed: {e}");
         }
+        queue.written();
     }
 }
 
-async fn flush(write_half: &mut OwnedWriteHalf, out: &mut BytesMut) -> std::io::Result<()> {
+async fn flush(write_half: &OwnedWriteHalf, out: &mut BytesMut) -> std::io::Result<()> {
     if !out.is_empty() {
-        write_half.write_all(out).await?;
+        write_all_shared(write_half, out).await?;
         out.clear();
     }
     Ok(())

@@ -1,13 +1,21 @@
 //! A receiver's bounded queue. The router pushes without ever waiting;
 //! on overflow the oldest frames go (or the newest, if the receiver asked),
 //! are counted, and the writer sends the receiver a `Dropped` notice.
+//!
+//! When the writer is idle, the router writes a batch's frames straight to
+//! the socket at the end of the batch (`flush_now`), saving the hop to the
+//! writer task on the latency path. Whatever the socket does not take is
+//! the writer's; a frame cut short waits in `partial`, which is never
+//! dropped: it is the tail of a frame already begun on the wire.
 
 use std::collections::VecDeque;
+use std::io::IoSlice;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use bytes::Bytes;
 use oberon_protocol::Overflow;
+use tokio::net::tcp::OwnedWriteHalf;
 use tokio::sync::Notify;
 
 #[derive(Debug, Default)]
@@ -16,6 +24,10 @@ struct State {
     bytes: usize,
     dropped_unreported: u64,
     closed: Option<String>,
+    socket: Option<Arc<OwnedWriteHalf>>,
+    writing: bool,
+    partial: Option<Bytes>,
+    flush_pending: bool,
 }
 
 #[derive(Debug)]
@@ -29,8 +41,19 @@ pub struct LinkQueue {
 }
 
 /// What the writer takes in one go.
+/// What a push did.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct Pushed {
+    /// Frames dropped to make room.
+    pub dropped: u64,
+    /// The router must call `flush_now` on this queue after its batch.
+    pub schedule_flush: bool,
+}
+
 #[derive(Debug, Default)]
 pub struct Batch {
+    /// The unwritten tail of a frame begun by a direct write: goes first.
+    pub partial: Option<Bytes>,
     pub frames: VecDeque<Bytes>,
     pub dropped: u64,
 }
@@ -51,11 +74,13 @@ impl LinkQueue {
         self.state.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    /// Queues a frame; returns how many frames were dropped to make room.
-    pub fn push(&self, frame: Bytes) -> u64 {
+    /// Queues a frame. With a socket attached the router then calls
+    /// [`flush_now`](Self::flush_now) once per batch when `schedule_flush`
+    /// says so; without one the writer task is woken here.
+    pub fn push(&self, frame: Bytes) -> Pushed {
         let mut state = self.lock();
         if state.closed.is_some() {
-            return 0;
+            return Pushed::default();
         }
         let mut dropped = 0;
         let len = frame.len();
@@ -81,7 +106,8 @@ impl LinkQueue {
             state.frames.push_back(frame);
         }
         state.dropped_unreported += dropped;
-        let wake = state.frames.len() == 1 || dropped > 0;
+        let schedule_flush = state.socket.is_some() && !std::mem::replace(&mut state.flush_pending, true);
+        let wake = state.socket.is_none() && (state.frames.len() == 1 || dropped > 0);
         drop(state);
         if dropped > 0 {
             self.dropped_total.fetch_add(dropped, Ordering::Relaxed);
@@ -89,7 +115,54 @@ impl LinkQueue {
         if wake {
             self.ready.notify_one();
         }
-        dropped
+        Pushed {
+            dropped,
+            schedule_flush,
+        }
+    }
+
+    /// Called by the router at the end of a batch: when the writer is idle,
+    /// writes what is queued straight to the socket (one vectored,
+    /// non-blocking write per 64 frames), saving the hop to the writer task;
+    /// whatever the socket does not take is left to the writer.
+    pub fn flush_now(&self) {
+        let mut state = self.lock();
+        state.flush_pending = false;
+        let idle = !state.writing
+            && state.partial.is_none()
+            && state.dropped_unreported == 0
+            && state.closed.is_none();
+        if let (true, Some(socket)) = (idle, state.socket.clone()) {
+            while !state.frames.is_empty() && state.partial.is_none() {
+                let slices: Vec<IoSlice<'_>> =
+                    state.frames.iter().take(64).map(|f| IoSlice::new(f)).collect();
+                let Ok(mut written) = socket.try_write_vectored(&slices) else {
+                    break;
+                };
+                drop(slices);
+                if written == 0 {
+                    break;
+                }
+                while written > 0 {
+                    let Some(front) = state.frames.pop_front() else {
+                        break;
+                    };
+                    state.bytes -= front.len();
+                    if front.len() <= written {
+                        written -= front.len();
+                    } else {
+                        state.partial = Some(front.slice(written..));
+                        written = 0;
+                    }
+                }
+            }
+        }
+        let leftovers =
+            !state.frames.is_empty() || state.partial.is_some() || state.dropped_unreported > 0;
+        drop(state);
+        if leftovers {
+            self.ready.notify_one();
+        }
     }
 
     /// Waits for frames; swaps them out. `Err(reason)` once closed and empty.
@@ -97,10 +170,12 @@ impl LinkQueue {
         loop {
             {
                 let mut state = self.lock();
-                if !state.frames.is_empty() || state.dropped_unreported > 0 {
+                if !state.frames.is_empty() || state.dropped_unreported > 0 || state.partial.is_some() {
                     std::mem::swap(&mut state.frames, &mut batch.frames);
                     state.bytes = 0;
+                    batch.partial = state.partial.take();
                     batch.dropped = std::mem::take(&mut state.dropped_unreported);
+                    state.writing = true;
                     return Ok(());
                 }
                 if let Some(reason) = &state.closed {
@@ -111,12 +186,23 @@ impl LinkQueue {
         }
     }
 
+    /// Lets pushes write directly to this socket.
+    pub fn attach(&self, socket: Arc<OwnedWriteHalf>) {
+        self.lock().socket = Some(socket);
+    }
+
+    /// The writer put its batch on the wire.
+    pub fn written(&self) {
+        self.lock().writing = false;
+    }
+
     /// Closes the queue; the writer drains what is queued, then ends.
     pub fn close(&self, reason: &str) {
         let mut state = self.lock();
         if state.closed.is_none() {
             state.closed = Some(reason.to_owned());
         }
+        state.socket = None;
         drop(state);
         self.ready.notify_one();
     }
@@ -159,8 +245,8 @@ mod tests {
     #[test]
     fn byte_limit_and_drop_newest() {
         let q = LinkQueue::new(100, 10, Overflow::DropNewest);
-        assert_eq!(q.push(Bytes::from(vec![0; 6])), 0);
-        assert_eq!(q.push(Bytes::from(vec![1; 6])), 1);
+        assert_eq!(q.push(Bytes::from(vec![0; 6])).dropped, 0);
+        assert_eq!(q.push(Bytes::from(vec![1; 6])).dropped, 1);
         assert_eq!(q.len(), 1);
     }
 

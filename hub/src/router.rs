@@ -71,6 +71,8 @@ pub(crate) struct Router {
     started: u64,
     listen: String,
     scratch: BytesMut,
+    /// Queues to flush at the end of the current batch.
+    touched: Vec<Arc<LinkQueue>>,
 }
 
 impl Router {
@@ -86,6 +88,7 @@ impl Router {
             started: now_ns(),
             listen,
             scratch: BytesMut::new(),
+            touched: Vec::new(),
         }
     }
 
@@ -107,8 +110,12 @@ impl Router {
                     for event in batch.drain(..) {
                         self.handle(event);
                     }
+                    self.flush_touched();
                 }
-                _ = tick.tick() => self.tick(),
+                _ = tick.tick() => {
+                    self.tick();
+                    self.flush_touched();
+                }
                 _ = &mut shutdown => break,
             }
         }
@@ -237,34 +244,42 @@ impl Router {
         self.publish(&HUB_PROCESS_LEFT, None, &left);
     }
 
+    fn flush_touched(&mut self) {
+        for queue in self.touched.drain(..) {
+            queue.flush_now();
+        }
+    }
+
+    fn push(&mut self, to: LinkId, bytes: bytes::Bytes) {
+        if let Some(link) = self.links.get(&to) {
+            if link.queue.push(bytes).schedule_flush {
+                self.touched.push(link.queue.clone());
+            }
+        }
+    }
+
     fn deliver(&mut self, to: LinkId, frame: &Frame) {
+        self.push(to, frame.as_bytes().clone());
         if let Some(link) = self.links.get_mut(&to) {
-            link.queue.push(frame.as_bytes().clone());
             link.counters.msgs_out += 1;
             link.counters.bytes_out += frame.wire_len() as u64;
         }
     }
 
     fn delivery_error(&mut self, to: LinkId, seq: u64, dest: &str, reason: String) {
-        if let Some(link) = self.links.get(&to) {
-            self.scratch.clear();
-            let control = Control::DeliveryError {
-                seq,
-                dest: dest.to_owned(),
-                reason,
-            };
-            if control.encode(&mut self.scratch).is_ok() {
-                link.queue.push(self.scratch.split().freeze());
-            }
-        }
+        let control = Control::DeliveryError {
+            seq,
+            dest: dest.to_owned(),
+            reason,
+        };
+        self.push_control(to, &control);
     }
 
     fn push_control(&mut self, to: LinkId, control: &Control) {
-        if let Some(link) = self.links.get(&to) {
-            self.scratch.clear();
-            if control.encode(&mut self.scratch).is_ok() {
-                link.queue.push(self.scratch.split().freeze());
-            }
+        self.scratch.clear();
+        if control.encode(&mut self.scratch).is_ok() {
+            let bytes = self.scratch.split().freeze();
+            self.push(to, bytes);
         }
     }
 

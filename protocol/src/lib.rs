@@ -13,6 +13,7 @@ pub mod frame;
 pub mod glob;
 pub mod header;
 pub mod names;
+pub mod net;
 pub mod payloads;
 pub mod topic;
 

@@ -15,6 +15,7 @@ use super::{CommsEvent, Inner};
 use crate::control::{Control, Hello, HelloReply};
 use crate::frame::{split_frame, Frame};
 use crate::glob::glob_match;
+use crate::net::write_all_shared;
 
 /// Opens a TCP connection and completes the handshake.
 pub(crate) async fn establish(inner: &Inner) -> Result<TcpStream, ConnectError> {
@@ -114,24 +115,28 @@ async fn read_one_frame(stream: &mut TcpStream, max: usize) -> Result<Frame, Str
 /// Runs reader and writer until either ends; returns why the link broke.
 pub(crate) async fn run(inner: Arc<Inner>, stream: TcpStream) -> String {
     let (read_half, write_half) = stream.into_split();
-    tokio::select! {
+    let write_half = Arc::new(write_half);
+    inner.outbox.attach(write_half.clone());
+    let reason = tokio::select! {
         reason = read_loop(&inner, read_half) => reason,
-        reason = write_loop(&inner, write_half) => reason,
+        reason = write_loop(&inner, &write_half) => reason,
         _ = inner.shutdown_signal() => "closed by this process".into(),
-    }
+    };
+    inner.outbox.detach();
+    reason
 }
 
-async fn write_loop(inner: &Inner, mut half: OwnedWriteHalf) -> String {
+async fn write_loop(inner: &Inner, half: &OwnedWriteHalf) -> String {
     let mut chunk = BytesMut::with_capacity(64 * 1024);
     loop {
         if inner.outbox.take(&mut chunk).await.is_err() {
-            let _ = half.shutdown().await;
             return "closed by this process".into();
         }
-        if let Err(e) = half.write_all(&chunk).await {
+        if let Err(e) = write_all_shared(half, &chunk).await {
             return format!("write to hub failed: {e}");
         }
         chunk.clear();
+        inner.outbox.written();
     }
 }
 

@@ -1,12 +1,19 @@
 //! The outgoing byte buffer shared by publishers and the writer task.
 //!
-//! Publishers encode straight into it under a short lock; the writer swaps
-//! it out whole and writes it in one syscall, so a flood is batched. When it
-//! holds more than its limit, publishers wait: backpressure, not loss.
+//! Publishers encode straight into it under a short lock. Sporadic traffic
+//! (nothing buffered, the writer idle, nothing sent in the last
+//! `DIRECT_GAP`) is written to the socket by the publisher itself with a
+//! non-blocking `try_write`: no task hop on the latency path. A burst is
+//! left to the writer task, which swaps the buffer out whole and writes it
+//! in one go, so a flood costs one syscall per batch, not per message.
+//! When the buffer holds more than its limit, publishers wait:
+//! backpressure, not loss.
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
-use bytes::BytesMut;
+use bytes::{Buf, BytesMut};
+use tokio::net::tcp::OwnedWriteHalf;
 use tokio::sync::Notify;
 
 #[derive(Debug)]
@@ -14,7 +21,16 @@ struct State {
     buf: BytesMut,
     next_seq: u64,
     closed: bool,
+    /// The live link's socket, for the direct write.
+    socket: Option<Arc<OwnedWriteHalf>>,
+    /// The writer holds a swapped-out chunk not yet fully written.
+    writing: bool,
+    /// When the last frame was appended: a short gap means a burst.
+    last_push: Option<Instant>,
 }
+
+/// Messages closer together than this are a burst and go to the writer.
+const DIRECT_GAP: Duration = Duration::from_micros(10);
 
 #[derive(Debug)]
 pub(crate) struct Outbox {
@@ -35,6 +51,9 @@ impl Outbox {
                 buf: BytesMut::with_capacity(64 * 1024),
                 next_seq: 0,
                 closed: false,
+                socket: None,
+                writing: false,
+                last_push: None,
             }),
             data: Notify::new(),
             space: Notify::new(),
@@ -95,19 +114,48 @@ impl Outbox {
         if message {
             state.next_seq += 1;
         }
+        let now = Instant::now();
+        let sporadic = state.last_push.is_none_or(|t| now - t >= DIRECT_GAP);
+        state.last_push = Some(now);
         if was_empty {
-            self.data.notify_one();
+            if let (false, true, Some(socket)) = (state.writing, sporadic, &state.socket) {
+                // Nothing is ahead of this frame: write it now. A short or
+                // refused write leaves the rest for the writer task, which
+                // also meets and reports any socket error.
+                if let Ok(n) = socket.try_write(&state.buf) {
+                    state.buf.advance(n);
+                }
+            }
+            if !state.buf.is_empty() {
+                self.data.notify_one();
+            }
         }
         Ok(seq)
     }
 
-    /// Waits for data and swaps it into `spare` (which must be empty).
+    /// Gives the outbox the socket of a new link.
+    pub(crate) fn attach(&self, socket: Arc<OwnedWriteHalf>) {
+        let mut state = self.lock();
+        state.socket = Some(socket);
+        state.writing = false;
+    }
+
+    /// Forgets the socket of a link that ended.
+    pub(crate) fn detach(&self) {
+        let mut state = self.lock();
+        state.socket = None;
+        state.writing = false;
+    }
+
+    /// Waits for data and swaps it into `spare` (which must be empty); the
+    /// caller must call `written` once it is on the wire.
     pub(crate) async fn take(&self, spare: &mut BytesMut) -> Result<(), Closed> {
         loop {
             {
                 let mut state = self.lock();
                 if !state.buf.is_empty() {
                     std::mem::swap(&mut state.buf, spare);
+                    state.writing = true;
                     drop(state);
                     self.space.notify_waiters();
                     return Ok(());
@@ -118,6 +166,11 @@ impl Outbox {
             }
             self.data.notified().await;
         }
+    }
+
+    /// The writer finished its chunk: publishers may write directly again.
+    pub(crate) fn written(&self) {
+        self.lock().writing = false;
     }
 
     /// Refuses further pushes and wakes everyone waiting.

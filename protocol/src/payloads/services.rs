@@ -34,6 +34,9 @@ pub struct LoggerStatus {
     pub messages: u64,
     pub bytes: u64,
     pub drops: u64,
+    /// Empty while writing works; else the write error (disk full...) that
+    /// stopped the logger.
+    pub error: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]

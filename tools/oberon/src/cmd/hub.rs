@@ -19,16 +19,19 @@ pub struct HubArgs {
     /// Largest frame accepted, bytes.
     #[arg(long, default_value_t = oberon_protocol::DEFAULT_MAX_FRAME)]
     pub max_frame: usize,
-    /// Seconds of silence after which a link is taken as dead.
+    /// Seconds of silence after which a link is taken as dead (at least 2:
+    /// the hub pings every second).
     #[arg(long, default_value_t = 5.0)]
     pub ping_timeout: f64,
 }
 
 pub fn run(args: HubArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("commhub");
+    // The hub pings every second; a link needs a second chance to answer.
     anyhow::ensure!(
-        args.ping_timeout.is_finite() && args.ping_timeout > 0.0,
-        "--ping-timeout must be a positive number of seconds"
+        args.ping_timeout.is_finite() && args.ping_timeout >= 2.0,
+        "commhub: --ping-timeout must be at least 2 seconds (twice the ping interval), not {}",
+        args.ping_timeout
     );
     let config = HubConfig {
         listen: args.listen.clone(),
