@@ -200,3 +200,40 @@ fn spy_exits_cleanly_when_its_hub_is_absent() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("cannot reach the hub"), "{err}");
 }
+
+#[test]
+fn bench_json_reports_every_pattern_for_both_transports() {
+    let out = oberon(&[
+        "bench", "all", "--json", "--count", "2000", "--iterations", "50", "--sizes", "8,100",
+        "--subscribers", "2",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON document");
+    let results = doc["results"].as_array().expect("results");
+    for transport in ["hub", "zenoh"] {
+        let of = |pattern: &str| {
+            results
+                .iter()
+                .filter(|r| r["pattern"] == pattern && r["transport"] == transport)
+                .collect::<Vec<_>>()
+        };
+        let latency = of("latency");
+        assert_eq!(latency.len(), 2, "{transport}: {results:?}");
+        for r in latency {
+            assert!(r["p50_us"].as_f64().expect("p50") > 0.0);
+            assert!(r["p99_us"].as_f64().expect("p99") >= r["p50_us"].as_f64().expect("p50"));
+        }
+        let throughput = of("throughput");
+        assert_eq!(throughput.len(), 1);
+        assert!(throughput[0]["msgs_per_s"].as_f64().expect("rate") > 0.0);
+        assert_eq!(throughput[0]["size_bytes"], 100);
+        let fanout = of("fanout");
+        assert_eq!(fanout.len(), 1);
+        assert!(fanout[0]["deliveries_per_s"].as_f64().expect("rate") > 0.0);
+        // Backpressure and big receive queues: nothing is lost on the hub.
+        if transport == "hub" {
+            assert_eq!(throughput[0]["lost"], 0);
+            assert_eq!(fanout[0]["lost"], 0);
+        }
+    }
+}

@@ -7,7 +7,7 @@ use oberon_protocol::frame::message_frame;
 use oberon_protocol::HeaderRef;
 
 fn frames(n: usize) -> Vec<oberon_protocol::Frame> {
-    let payload = vec![0u8; 100];
+    let payload = [0u8; 100];
     (0..n)
         .map(|i| {
             let h = HeaderRef {

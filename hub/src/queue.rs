@@ -106,7 +106,8 @@ impl LinkQueue {
             state.frames.push_back(frame);
         }
         state.dropped_unreported += dropped;
-        let schedule_flush = state.socket.is_some() && !std::mem::replace(&mut state.flush_pending, true);
+        let schedule_flush =
+            state.socket.is_some() && !std::mem::replace(&mut state.flush_pending, true);
         let wake = state.socket.is_none() && (state.frames.len() == 1 || dropped > 0);
         drop(state);
         if dropped > 0 {
@@ -134,8 +135,12 @@ impl LinkQueue {
             && state.closed.is_none();
         if let (true, Some(socket)) = (idle, state.socket.clone()) {
             while !state.frames.is_empty() && state.partial.is_none() {
-                let slices: Vec<IoSlice<'_>> =
-                    state.frames.iter().take(64).map(|f| IoSlice::new(f)).collect();
+                let slices: Vec<IoSlice<'_>> = state
+                    .frames
+                    .iter()
+                    .take(64)
+                    .map(|f| IoSlice::new(f))
+                    .collect();
                 let Ok(mut written) = socket.try_write_vectored(&slices) else {
                     break;
                 };
@@ -170,7 +175,10 @@ impl LinkQueue {
         loop {
             {
                 let mut state = self.lock();
-                if !state.frames.is_empty() || state.dropped_unreported > 0 || state.partial.is_some() {
+                if !state.frames.is_empty()
+                    || state.dropped_unreported > 0
+                    || state.partial.is_some()
+                {
                     std::mem::swap(&mut state.frames, &mut batch.frames);
                     state.bytes = 0;
                     batch.partial = state.partial.take();

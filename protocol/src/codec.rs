@@ -58,15 +58,8 @@ pub fn decode_exact<T: DeserializeOwned>(
     bytes: &[u8],
     what: &'static str,
 ) -> Result<T, CodecError> {
-    let (value, used) =
-        bincode::serde::decode_from_slice::<T, _>(bytes, config()).map_err(|e| {
-            CodecError::Decode {
-                what,
-                reason: e.to_string(),
-            }
-        })?;
-    check_trailing(what, used, bytes.len())?;
-    Ok(value)
+    let decoded = bincode::serde::decode_from_slice::<T, _>(bytes, config());
+    exact(decoded, what, bytes.len())
 }
 
 /// Decodes exactly one value borrowing from `bytes` (no allocation for `&str`).
@@ -74,14 +67,21 @@ pub fn borrow_decode_exact<'de, T: Deserialize<'de>>(
     bytes: &'de [u8],
     what: &'static str,
 ) -> Result<T, CodecError> {
-    let (value, used) =
-        bincode::serde::borrow_decode_from_slice::<T, _>(bytes, config()).map_err(|e| {
-            CodecError::Decode {
-                what,
-                reason: e.to_string(),
-            }
-        })?;
-    check_trailing(what, used, bytes.len())?;
+    let decoded = bincode::serde::borrow_decode_from_slice::<T, _>(bytes, config());
+    exact(decoded, what, bytes.len())
+}
+
+/// Names a decode failure and rejects trailing bytes.
+fn exact<T>(
+    decoded: Result<(T, usize), bincode::error::DecodeError>,
+    what: &'static str,
+    len: usize,
+) -> Result<T, CodecError> {
+    let (value, used) = decoded.map_err(|e| CodecError::Decode {
+        what,
+        reason: e.to_string(),
+    })?;
+    check_trailing(what, used, len)?;
     Ok(value)
 }
 

@@ -208,23 +208,10 @@ impl Comms {
         dest: Option<&str>,
         value: &T,
     ) -> Result<u64, PublishError> {
-        let inner = self.inner();
-        let source = inner.opts.name.as_str();
-        let result = inner
-            .outbox
-            .push(|buf, seq| {
-                let header = HeaderRef {
-                    name: topic.name(),
-                    source,
-                    dest,
-                    seq,
-                    stamp: now_ns(),
-                    schema: T::SCHEMA,
-                };
-                encode_message(buf, &header, value)
-            })
-            .await;
-        self.finish(topic.name(), result)
+        self.send_encoded(topic.name(), dest, T::SCHEMA, |buf, header| {
+            encode_message(buf, header, value)
+        })
+        .await
     }
 
     /// Sends an already-encoded payload under `name` with schema `schema`.
@@ -241,6 +228,20 @@ impl Comms {
                 name: name.to_owned(),
             });
         }
+        self.send_encoded(name, dest, schema, |buf, header| {
+            encode_message_raw(buf, header, payload)
+        })
+        .await
+    }
+
+    /// Frames a message with this process's next seq and the time now.
+    async fn send_encoded(
+        &self,
+        name: &str,
+        dest: Option<&str>,
+        schema: u32,
+        encode: impl Fn(&mut bytes::BytesMut, &HeaderRef<'_>) -> Result<(), crate::codec::CodecError>,
+    ) -> Result<u64, PublishError> {
         let inner = self.inner();
         let source = inner.opts.name.as_str();
         let result = inner
@@ -254,7 +255,7 @@ impl Comms {
                     stamp: now_ns(),
                     schema,
                 };
-                encode_message_raw(buf, &header, payload)
+                encode(buf, &header)
             })
             .await;
         self.finish(name, result)

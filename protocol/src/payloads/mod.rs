@@ -169,6 +169,6 @@ mod tests {
         let back = (info.codec.to_json)(&bytes).expect("decodes");
         assert_eq!(back["heading"], 1.5);
         let missing = (info.codec.from_json)(serde_json::json!({"heading": 1.5}));
-        assert!(missing.unwrap_err().contains("sigma"));
+        assert!(missing.expect_err("sigma is required").contains("sigma"));
     }
 }

@@ -126,10 +126,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         match pattern {
             Pattern::Latency => {
                 if hub {
-                    results.extend(latency_hub(&args)?);
+                    results.extend(latency(&args, "hub")?);
                 }
                 if zenoh {
-                    results.extend(latency_zenoh(&args)?);
+                    results.extend(latency(&args, "zenoh")?);
                 }
             }
             Pattern::Throughput | Pattern::Fanout => {
@@ -139,10 +139,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                     1
                 };
                 if hub {
-                    results.push(flood_hub(&args, subscribers)?);
+                    results.push(flood(&args, "hub", subscribers)?);
                 }
                 if zenoh {
-                    results.push(flood_zenoh(&args, subscribers)?);
+                    results.push(flood(&args, "zenoh", subscribers)?);
                 }
             }
             Pattern::All => {}
@@ -179,49 +179,42 @@ fn sizes_arg(args: &BenchArgs) -> String {
         .join(",")
 }
 
-fn latency_hub(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
-    let mut children = Children::default();
-    let hub = children.hub()?;
-    let echo = children.role(Role::Echo, &["--hub", &hub])?;
-    children.wait_ready(echo)?;
-    let ping = children.role(
-        Role::Ping,
-        &[
-            "--hub",
-            &hub,
-            "--sizes",
-            &sizes_arg(args),
-            "--iterations",
-            &args.iterations.to_string(),
+/// Where the roles of one transport meet: a fresh hub, or a zenoh endpoint.
+fn meeting_point(children: &mut Children, transport: &str) -> anyhow::Result<Vec<String>> {
+    Ok(match transport {
+        "hub" => vec!["--hub".into(), children.hub()?],
+        _ => vec![
+            "--endpoint".into(),
+            format!("tcp/127.0.0.1:{}", free_port()?),
         ],
-    )?;
-    children
-        .json_lines(ping)?
-        .iter()
-        .map(|line| latency_record("hub", line))
+    })
+}
+
+fn with_args<'a>(base: &'a [String], extra: &[&'a str]) -> Vec<&'a str> {
+    base.iter()
+        .map(String::as_str)
+        .chain(extra.iter().copied())
         .collect()
 }
 
-fn latency_zenoh(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
+fn latency(args: &BenchArgs, transport: &str) -> anyhow::Result<Vec<BenchResult>> {
     let mut children = Children::default();
-    let endpoint = format!("tcp/127.0.0.1:{}", free_port()?);
-    let echo = children.role(Role::ZenohEcho, &["--endpoint", &endpoint])?;
+    let at = meeting_point(&mut children, transport)?;
+    let (echo_role, ping_role) = match transport {
+        "hub" => (Role::Echo, Role::Ping),
+        _ => (Role::ZenohEcho, Role::ZenohPing),
+    };
+    let echo = children.role(echo_role, &with_args(&at, &[]))?;
     children.wait_ready(echo)?;
+    let (sizes, iterations) = (sizes_arg(args), args.iterations.to_string());
     let ping = children.role(
-        Role::ZenohPing,
-        &[
-            "--endpoint",
-            &endpoint,
-            "--sizes",
-            &sizes_arg(args),
-            "--iterations",
-            &args.iterations.to_string(),
-        ],
+        ping_role,
+        &with_args(&at, &["--sizes", &sizes, "--iterations", &iterations]),
     )?;
     children
         .json_lines(ping)?
         .iter()
-        .map(|line| latency_record("zenoh", line))
+        .map(|line| latency_record(transport, line))
         .collect()
 }
 
@@ -252,59 +245,44 @@ fn sink_reports(children: &mut Children, sinks: Vec<usize>) -> anyhow::Result<Ve
         .collect()
 }
 
-fn flood_hub(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResult> {
+/// One publisher flooding `subscribers` sinks; each sink reports its count.
+fn flood(args: &BenchArgs, transport: &str, subscribers: usize) -> anyhow::Result<BenchResult> {
     let mut children = Children::default();
-    let hub = children.hub()?;
+    let at = meeting_point(&mut children, transport)?;
+    let (count, size, peers) = (
+        args.count.to_string(),
+        args.size.to_string(),
+        subscribers.to_string(),
+    );
+    let flood_args = with_args(
+        &at,
+        &["--count", &count, "--size", &size, "--peers", &peers],
+    );
+    // The zenoh flood listens and waits for its sinks; the hub flood needs
+    // its sinks subscribed first.
+    let zenoh_flood = match transport {
+        "hub" => None,
+        _ => Some(children.role(Role::ZenohFlood, &flood_args)?),
+    };
     let mut sinks = Vec::new();
     for id in 0..subscribers {
-        let sink = children.role(Role::Sink, &["--hub", &hub, "--id", &id.to_string()])?;
+        let role = if zenoh_flood.is_some() {
+            Role::ZenohSink
+        } else {
+            Role::Sink
+        };
+        let id = id.to_string();
+        let sink = children.role(role, &with_args(&at, &["--id", &id]))?;
         children.wait_ready(sink)?;
         sinks.push(sink);
     }
-    let flood = children.role(
-        Role::Flood,
-        &[
-            "--hub",
-            &hub,
-            "--count",
-            &args.count.to_string(),
-            "--size",
-            &args.size.to_string(),
-        ],
-    )?;
+    let flood = match zenoh_flood {
+        Some(f) => f,
+        None => children.role(Role::Flood, &flood_args)?,
+    };
     children.json_lines(flood)?;
     let reports = sink_reports(&mut children, sinks)?;
-    Ok(flood_record(args, "hub", &reports))
-}
-
-fn flood_zenoh(args: &BenchArgs, subscribers: usize) -> anyhow::Result<BenchResult> {
-    let mut children = Children::default();
-    let endpoint = format!("tcp/127.0.0.1:{}", free_port()?);
-    let flood = children.role(
-        Role::ZenohFlood,
-        &[
-            "--endpoint",
-            &endpoint,
-            "--count",
-            &args.count.to_string(),
-            "--size",
-            &args.size.to_string(),
-            "--peers",
-            &subscribers.to_string(),
-        ],
-    )?;
-    let mut sinks = Vec::new();
-    for id in 0..subscribers {
-        let sink = children.role(
-            Role::ZenohSink,
-            &["--endpoint", &endpoint, "--id", &id.to_string()],
-        )?;
-        children.wait_ready(sink)?;
-        sinks.push(sink);
-    }
-    children.json_lines(flood)?;
-    let reports = sink_reports(&mut children, sinks)?;
-    Ok(flood_record(args, "zenoh", &reports))
+    Ok(flood_record(args, transport, &reports))
 }
 
 fn print_table(results: &[BenchResult]) {
