@@ -8,6 +8,7 @@
 
 #[doc(hidden)]
 pub mod harness;
+mod fasthash;
 mod link;
 mod queue;
 mod router;

@@ -2,7 +2,7 @@
 //! tasks send it events and drain the queues it fills; nothing here locks
 //! routing state or waits on a receiver.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -18,6 +18,7 @@ use oberon_protocol::payloads::{
 use oberon_protocol::{now_ns, HeaderRef, Payload, Topic};
 use tokio::sync::{mpsc, oneshot};
 
+use crate::fasthash::FastMap;
 use crate::queue::LinkQueue;
 use crate::status::{Counters, RateWindow};
 use crate::table::{Filter, LinkId, RoutingTable};
@@ -61,8 +62,8 @@ pub(crate) const TICK: Duration = Duration::from_secs(1);
 
 #[derive(Debug)]
 pub(crate) struct Router {
-    links: HashMap<LinkId, LinkState>,
-    by_name: HashMap<String, LinkId>,
+    links: FastMap<LinkId, LinkState>,
+    by_name: FastMap<String, LinkId>,
     table: RoutingTable,
     next_link: LinkId,
     seq: u64,
@@ -75,11 +76,28 @@ pub(crate) struct Router {
     touched: Vec<Arc<LinkQueue>>,
 }
 
+/// Queues `frame` for link `to` and counts it (a free function so that the
+/// broadcast loop can borrow the routing table and the links apart).
+fn deliver(
+    links: &mut FastMap<LinkId, LinkState>,
+    touched: &mut Vec<Arc<LinkQueue>>,
+    to: LinkId,
+    frame: &Frame,
+) {
+    if let Some(link) = links.get_mut(&to) {
+        if link.queue.push(frame.as_bytes().clone()).schedule_flush {
+            touched.push(link.queue.clone());
+        }
+        link.counters.msgs_out += 1;
+        link.counters.bytes_out += frame.wire_len() as u64;
+    }
+}
+
 impl Router {
     pub(crate) fn new(listen: String) -> Router {
         Router {
-            links: HashMap::new(),
-            by_name: HashMap::new(),
+            links: FastMap::default(),
+            by_name: FastMap::default(),
             table: RoutingTable::new(),
             next_link: 1,
             seq: 0,
@@ -259,11 +277,7 @@ impl Router {
     }
 
     fn deliver(&mut self, to: LinkId, frame: &Frame) {
-        self.push(to, frame.as_bytes().clone());
-        if let Some(link) = self.links.get_mut(&to) {
-            link.counters.msgs_out += 1;
-            link.counters.bytes_out += frame.wire_len() as u64;
-        }
+        deliver(&mut self.links, &mut self.touched, to, frame);
     }
 
     fn delivery_error(&mut self, to: LinkId, seq: u64, dest: &str, reason: String) {
@@ -320,7 +334,7 @@ impl Router {
                 let receivers = self.table.receivers(header.name, header.source);
                 for &to in receivers.iter() {
                     if to != from {
-                        self.deliver(to, &frame);
+                        deliver(&mut self.links, &mut self.touched, to, &frame);
                     }
                 }
             }

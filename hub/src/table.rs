@@ -1,10 +1,11 @@
 //! The routing table: who wants which (name, source). Owned by the router
 //! task alone; a cache makes the per-frame lookup two hash probes.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use oberon_protocol::glob::glob_match;
+
+use crate::fasthash::FastMap;
 
 /// Index of a link in the router's slab.
 pub type LinkId = u32;
@@ -22,9 +23,9 @@ const CACHE_LIMIT: usize = 16 * 1024;
 
 #[derive(Debug, Default)]
 pub struct RoutingTable {
-    filters: HashMap<LinkId, Vec<Filter>>,
+    filters: FastMap<LinkId, Vec<Filter>>,
     /// name -> source -> receivers, each once.
-    cache: HashMap<String, HashMap<String, Arc<[LinkId]>>>,
+    cache: FastMap<String, FastMap<String, Arc<[LinkId]>>>,
     cached: usize,
 }
 
