@@ -6,9 +6,10 @@
 //! read frames and write queues (`link.rs`). The hub decodes headers only
 //! and forwards frame bytes unchanged. It must not decode payloads.
 
+pub mod bridge;
+mod fasthash;
 #[doc(hidden)]
 pub mod harness;
-mod fasthash;
 mod link;
 mod queue;
 mod router;
@@ -40,6 +41,8 @@ pub struct HubConfig {
     /// Upper bounds on the queue a client may ask for.
     pub max_queue_frames: u32,
     pub max_queue_bytes: u64,
+    /// Bridge TCP and zenoh both ways (issue 7).
+    pub zenoh: Option<bridge::BridgeConfig>,
 }
 
 impl Default for HubConfig {
@@ -51,6 +54,7 @@ impl Default for HubConfig {
             ping_timeout: Duration::from_secs(5),
             max_queue_frames: 1 << 22,
             max_queue_bytes: 1 << 30,
+            zenoh: None,
         }
     }
 }
@@ -67,6 +71,8 @@ pub enum HubError {
         "commhub: refusing to listen on non-loopback {addr} without a token (give --token-file)"
     )]
     TokenRequired { addr: String },
+    #[error("commhub: {0}")]
+    Zenoh(String),
 }
 
 /// A hub bound to its address, not yet serving.
@@ -75,6 +81,7 @@ pub struct Hub {
     listener: TcpListener,
     config: Arc<HubConfig>,
     local_addr: SocketAddr,
+    zenoh: Option<zenoh::Session>,
 }
 
 impl Hub {
@@ -94,10 +101,15 @@ impl Hub {
         }
         let listener = TcpListener::bind(&addrs[..]).await.map_err(bind_err)?;
         let local_addr = listener.local_addr().map_err(bind_err)?;
+        let zenoh = match &config.zenoh {
+            Some(z) => Some(bridge::open(z).await.map_err(HubError::Zenoh)?),
+            None => None,
+        };
         Ok(Hub {
             listener,
             config: Arc::new(config),
             local_addr,
+            zenoh,
         })
     }
 
@@ -108,7 +120,27 @@ impl Hub {
     /// Serves until `shutdown` completes; then every link is closed.
     pub async fn run(self, shutdown: impl Future<Output = ()>) {
         let (events_tx, events_rx) = mpsc::channel(1024);
-        let router = router::Router::new(self.local_addr.to_string());
+        let mut bridge_end = None;
+        if let (Some(session), Some(zconfig)) = (self.zenoh, self.config.zenoh.clone()) {
+            let queue = Arc::new(LinkQueue::new(
+                1 << 20,
+                1 << 30,
+                oberon_protocol::Overflow::DropOldest,
+            ));
+            let (commands_tx, commands_rx) = mpsc::unbounded_channel();
+            bridge_end = Some(router::BridgeEnd {
+                queue: queue.clone(),
+                commands: commands_tx,
+            });
+            let events = events_tx.clone();
+            let max_frame = self.config.max_frame;
+            tokio::spawn(async move {
+                let reason =
+                    bridge::run(session, zconfig, max_frame, queue, events, commands_rx).await;
+                tracing::error!("{reason}");
+            });
+        }
+        let router = router::Router::new(self.local_addr.to_string(), bridge_end);
         let router = router.run(events_rx, shutdown);
         let accept = async {
             loop {

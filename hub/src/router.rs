@@ -18,6 +18,7 @@ use oberon_protocol::payloads::{
 use oberon_protocol::{now_ns, HeaderRef, Payload, Topic};
 use tokio::sync::{mpsc, oneshot};
 
+use crate::bridge::{BridgeCommand, BRIDGE_LINK};
 use crate::fasthash::FastMap;
 use crate::queue::LinkQueue;
 use crate::status::{Counters, RateWindow};
@@ -42,6 +43,20 @@ pub(crate) enum Event {
         /// A protocol error, kept in the status window's incidents.
         incident: bool,
     },
+    /// The zenoh bridge saw a process appear or go on the zenoh side.
+    RemoteJoined {
+        name: String,
+    },
+    RemoteLeft {
+        name: String,
+    },
+}
+
+/// The router's end of the zenoh bridge.
+#[derive(Debug)]
+pub(crate) struct BridgeEnd {
+    pub queue: Arc<LinkQueue>,
+    pub commands: mpsc::UnboundedSender<BridgeCommand>,
 }
 
 #[derive(Debug)]
@@ -74,6 +89,9 @@ pub(crate) struct Router {
     scratch: BytesMut,
     /// Queues to flush at the end of the current batch.
     touched: Vec<Arc<LinkQueue>>,
+    bridge: Option<mpsc::UnboundedSender<BridgeCommand>>,
+    /// Processes on the zenoh side: name -> since.
+    remote: FastMap<String, u64>,
 }
 
 /// Queues `frame` for link `to` and counts it (a free function so that the
@@ -94,8 +112,8 @@ fn deliver(
 }
 
 impl Router {
-    pub(crate) fn new(listen: String) -> Router {
-        Router {
+    pub(crate) fn new(listen: String, bridge: Option<BridgeEnd>) -> Router {
+        let mut router = Router {
             links: FastMap::default(),
             by_name: FastMap::default(),
             table: RoutingTable::new(),
@@ -107,6 +125,61 @@ impl Router {
             listen,
             scratch: BytesMut::new(),
             touched: Vec::new(),
+            bridge: None,
+            remote: FastMap::default(),
+        };
+        if let Some(end) = bridge {
+            // The bridge is a link that may carry any source but is no process.
+            router.links.insert(
+                BRIDGE_LINK,
+                LinkState {
+                    name: "zenoh".into(),
+                    address: "zenoh".into(),
+                    version: String::new(),
+                    since: now_ns(),
+                    replay: true,
+                    queue: end.queue,
+                    counters: Counters::default(),
+                    window: RateWindow::default(),
+                },
+            );
+            router.bridge = Some(end.commands);
+        }
+        router
+    }
+
+    fn tell_bridge(&self, command: BridgeCommand) {
+        if let Some(bridge) = &self.bridge {
+            let _ = bridge.send(command);
+        }
+    }
+
+    fn remote_joined(&mut self, name: String) {
+        if self.by_name.contains_key(&name) || self.remote.contains_key(&name) {
+            return;
+        }
+        let since = now_ns();
+        tracing::info!(process = %name, "joined on the zenoh side");
+        self.remote.insert(name.clone(), since);
+        let joined = HubProcessJoined {
+            name,
+            address: "zenoh".into(),
+            version: String::new(),
+            since,
+            replay: false,
+        };
+        self.publish(&HUB_PROCESS_JOINED, None, &joined);
+    }
+
+    fn remote_left(&mut self, name: String) {
+        if self.remote.remove(&name).is_some() {
+            tracing::info!(process = %name, "left on the zenoh side");
+            let left = HubProcessLeft {
+                name,
+                address: "zenoh".into(),
+                reason: "liveliness token withdrawn".into(),
+            };
+            self.publish(&HUB_PROCESS_LEFT, None, &left);
         }
     }
 
@@ -182,6 +255,8 @@ impl Router {
                 reason,
                 incident,
             } => self.close_link(link, &reason, incident),
+            Event::RemoteJoined { name } => self.remote_joined(name),
+            Event::RemoteLeft { name } => self.remote_left(name),
         }
     }
 
@@ -216,6 +291,7 @@ impl Router {
         };
         tracing::info!(process = %hello.name, %address, replay = hello.replay, "joined");
         self.by_name.insert(hello.name.clone(), id);
+        self.tell_bridge(BridgeCommand::Declare(hello.name.clone()));
         self.links.insert(
             id,
             LinkState {
@@ -238,6 +314,7 @@ impl Router {
             return;
         };
         self.by_name.remove(&state.name);
+        self.tell_bridge(BridgeCommand::Undeclare(state.name.clone()));
         self.table.remove_link(link);
         state.queue.close(reason);
         if incident {
@@ -321,9 +398,16 @@ impl Router {
             return self.delivery_error(from, header.seq, &dest, reason);
         }
         self.frames_routed += 1;
+        // Frames from zenoh are delivered here and never sent back to it.
+        let from_zenoh = from == BRIDGE_LINK;
+        let bridged = self.bridge.is_some() && !from_zenoh;
         match header.dest {
             Some(dest) => match self.by_name.get(dest) {
                 Some(&to) => self.deliver(to, &frame),
+                None if from_zenoh => {} // for another hub's process
+                None if bridged && self.remote.contains_key(dest) => {
+                    self.deliver(BRIDGE_LINK, &frame)
+                }
                 None => {
                     let reason = format!("no process named {dest:?} is connected");
                     let (seq, dest) = (header.seq, dest.to_owned());
@@ -336,6 +420,9 @@ impl Router {
                     if to != from {
                         deliver(&mut self.links, &mut self.touched, to, &frame);
                     }
+                }
+                if bridged {
+                    self.deliver(BRIDGE_LINK, &frame);
                 }
             }
         }
@@ -407,7 +494,9 @@ impl Router {
             if let Some(link) = self.links.get_mut(&id) {
                 link.window.sample(now, link.counters);
             }
-            self.push_control(id, &Control::Ping { nonce: 0 });
+            if id != BRIDGE_LINK {
+                self.push_control(id, &Control::Ping { nonce: 0 });
+            }
         }
         let status = self.status();
         self.publish(&HUB_STATUS, None, &status);
@@ -417,6 +506,7 @@ impl Router {
         let mut processes: Vec<ProcessStatus> = self
             .links
             .iter()
+            .filter(|(&id, _)| id != BRIDGE_LINK)
             .map(|(&id, link)| {
                 let r1 = link.window.rates(1);
                 let r10 = link.window.rates(10);
@@ -451,6 +541,12 @@ impl Router {
                 }
             })
             .collect();
+        processes.extend(self.remote.iter().map(|(name, &since)| ProcessStatus {
+            name: name.clone(),
+            address: "zenoh".into(),
+            since,
+            ..ProcessStatus::default()
+        }));
         processes.sort_by(|a, b| a.name.cmp(&b.name));
         HubStatus {
             hub_version: env!("CARGO_PKG_VERSION").to_owned(),

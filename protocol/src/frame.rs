@@ -84,19 +84,32 @@ impl Frame {
         codec::borrow_decode_exact(self.header_bytes(), "header")
     }
 
-    /// Wraps bytes that already hold exactly one valid frame.
+    /// Wraps bytes that hold exactly one frame (no copy): the lengths are
+    /// checked as `split_frame` checks them.
     pub fn from_wire(bytes: Bytes, max: usize) -> Result<Frame, FrameError> {
-        let mut buf = BytesMut::from(&bytes[..]);
-        match split_frame(&mut buf, max)? {
-            Some(frame) if buf.is_empty() => Ok(frame),
-            Some(_) => Err(CodecError::Trailing {
-                what: "frame",
-                used: bytes.len() - buf.len(),
-                trailing: buf.len(),
-            }
-            .into()),
-            None => Err(FrameError::TooShort { len: bytes.len() }),
+        if bytes.len() < PREFIX_LEN {
+            return Err(FrameError::TooShort { len: bytes.len() });
         }
+        let len = u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]) as usize;
+        if len > max {
+            return Err(FrameError::TooLarge { len, max });
+        }
+        if len + 4 > bytes.len() {
+            return Err(FrameError::TooShort { len: bytes.len() });
+        }
+        if len + 4 < bytes.len() {
+            return Err(CodecError::Trailing {
+                what: "frame",
+                used: len + 4,
+                trailing: bytes.len() - len - 4,
+            }
+            .into());
+        }
+        let header_len = u16::from_le_bytes([bytes[4], bytes[5]]) as usize;
+        if header_len + 2 > len {
+            return Err(FrameError::HeaderOverrun { header_len, len });
+        }
+        Ok(Frame { bytes })
     }
 }
 

@@ -6,6 +6,7 @@ use std::time::Duration;
 
 use anyhow::Context;
 use clap::Args;
+use oberon_hub::bridge::BridgeConfig;
 use oberon_hub::{Hub, HubConfig};
 
 #[derive(Debug, Args)]
@@ -23,6 +24,24 @@ pub struct HubArgs {
     /// the hub pings every second).
     #[arg(long, default_value_t = 5.0)]
     pub ping_timeout: f64,
+    /// Bridge TCP and zenoh both ways.
+    #[arg(long)]
+    pub zenoh: bool,
+    /// zenoh mode: peer, client or router.
+    #[arg(long, default_value = "peer", requires = "zenoh")]
+    pub zenoh_mode: String,
+    /// zenoh endpoint to connect to, such as tcp/10.0.0.2:7447 (repeatable).
+    #[arg(long, requires = "zenoh")]
+    pub zenoh_connect: Vec<String>,
+    /// zenoh endpoint to listen on, such as tcp/127.0.0.1:7447 (repeatable).
+    #[arg(long, requires = "zenoh")]
+    pub zenoh_listen: Vec<String>,
+    /// Turn zenoh's multicast scouting on (off: explicit endpoints only).
+    #[arg(long, requires = "zenoh")]
+    pub zenoh_multicast: bool,
+    /// Key prefix chunk that separates suites sharing a zenoh network.
+    #[arg(long, default_value = "default", requires = "zenoh")]
+    pub domain: String,
 }
 
 pub fn run(args: HubArgs) -> anyhow::Result<()> {
@@ -38,16 +57,34 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
         token: super::read_token(args.token_file.as_ref())?,
         max_frame: args.max_frame,
         ping_timeout: Duration::from_secs_f64(args.ping_timeout),
+        zenoh: args.zenoh.then(|| BridgeConfig {
+            mode: args.zenoh_mode.clone(),
+            connect: args.zenoh_connect.clone(),
+            listen: args.zenoh_listen.clone(),
+            domain: args.domain.clone(),
+            multicast: args.zenoh_multicast,
+        }),
         ..HubConfig::default()
     };
-    crate::runtime::block_on(async move {
-        let hub = Hub::bind(config).await?;
-        // Tests and the launcher read this line to learn a port-0 address.
-        println!("commhub listening on {}", hub.local_addr());
-        std::io::stdout().flush().context("stdout")?;
-        tracing::info!(listen = %hub.local_addr(), "commhub listening");
-        hub.run(crate::runtime::shutdown_signal()).await;
-        tracing::info!("commhub stopped");
-        Ok(())
-    })?
+    if !args.zenoh {
+        return crate::runtime::block_on(serve(config))?;
+    }
+    // zenoh needs a multi-thread runtime; one worker runs the whole hub.
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .context("cannot start the tokio runtime")?;
+    runtime.block_on(async { tokio::spawn(serve(config)).await })?
+}
+
+async fn serve(config: HubConfig) -> anyhow::Result<()> {
+    let hub = Hub::bind(config).await?;
+    // Tests and the launcher read this line to learn a port-0 address.
+    println!("commhub listening on {}", hub.local_addr());
+    std::io::stdout().flush().context("stdout")?;
+    tracing::info!(listen = %hub.local_addr(), "commhub listening");
+    hub.run(crate::runtime::shutdown_signal()).await;
+    tracing::info!("commhub stopped");
+    Ok(())
 }
