@@ -202,15 +202,30 @@ fn spy_exits_cleanly_when_its_hub_is_absent() {
 }
 
 #[test]
-fn bench_json_reports_every_pattern_for_both_transports() {
+fn bench_json_reports_every_pattern_for_every_transport() {
     let out = oberon(&[
-        "bench", "all", "--json", "--count", "2000", "--iterations", "50", "--sizes", "8,100",
-        "--subscribers", "2",
+        "bench",
+        "all",
+        "--json",
+        "--transport",
+        "all",
+        "--count",
+        "2000",
+        "--iterations",
+        "50",
+        "--sizes",
+        "8,100",
+        "--subscribers",
+        "2",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON document");
     let results = doc["results"].as_array().expect("results");
-    for transport in ["hub", "zenoh"] {
+    for transport in ["hub", "zenoh", "bridge"] {
         let of = |pattern: &str| {
             results
                 .iter()
@@ -231,7 +246,7 @@ fn bench_json_reports_every_pattern_for_both_transports() {
         assert_eq!(fanout.len(), 1);
         assert!(fanout[0]["deliveries_per_s"].as_f64().expect("rate") > 0.0);
         // Backpressure and big receive queues: nothing is lost on the hub.
-        if transport == "hub" {
+        if transport != "zenoh" {
             assert_eq!(throughput[0]["lost"], 0);
             assert_eq!(fanout[0]["lost"], 0);
         }

@@ -56,6 +56,18 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
     let comms = connect("bench-ping", &args, false).await?;
     let mut pongs = comms.subscribe_raw("BENCH_PONG");
     pongs.ready().await;
+    // Across a bridge the echo is known only once its token arrives: probe.
+    let deadline = Instant::now() + Duration::from_secs(10);
+    loop {
+        comms
+            .publish_raw("BENCH_PING", Some("bench-echo"), RAW, &[1])
+            .await?;
+        if let Ok(Some(_)) = tokio::time::timeout(Duration::from_millis(100), pongs.recv()).await {
+            break;
+        }
+        anyhow::ensure!(Instant::now() < deadline, "bench-echo never answered");
+    }
+    while let Ok(Some(_)) = tokio::time::timeout(Duration::from_millis(50), pongs.recv()).await {}
     for &size in &args.sizes {
         let payload = vec![0x5au8; size];
         let iterations = iterations_for(size, args.iterations);
@@ -110,8 +122,15 @@ pub async fn sink(args: RoleArgs) -> anyhow::Result<()> {
             Ok(Some(m)) => m?,
             _ => break,
         };
-        if msg.header().name == "BENCH_END" {
-            break;
+        match msg.header().name {
+            "BENCH_END" => break,
+            "BENCH_PROBE" => {
+                comms
+                    .publish_raw("BENCH_READY", Some("bench-flood"), RAW, &[])
+                    .await?;
+                continue;
+            }
+            _ => {}
         }
         let now = now_ns();
         if r.received == 0 {
@@ -126,6 +145,25 @@ pub async fn sink(args: RoleArgs) -> anyhow::Result<()> {
 /// Publishes `count` messages of `size` bytes as fast as backpressure allows.
 pub async fn flood(args: RoleArgs) -> anyhow::Result<()> {
     let comms = connect("bench-flood", &args, false).await?;
+    // Every sink must be reachable (across a bridge, routes take a moment).
+    let mut ready = comms.subscribe_raw("BENCH_READY");
+    ready.ready().await;
+    let mut answered = std::collections::HashSet::new();
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while answered.len() < args.peers {
+        comms.publish_raw("BENCH_PROBE", None, RAW, &[]).await?;
+        while let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(50), ready.recv()).await
+        {
+            answered.insert(m?.header().source.to_owned());
+        }
+        anyhow::ensure!(
+            Instant::now() < deadline,
+            "only {} of {} sinks answered",
+            answered.len(),
+            args.peers
+        );
+    }
+    drop(ready);
     let payload = vec![0xa5u8; args.size];
     let start = now_ns();
     for _ in 0..args.count {

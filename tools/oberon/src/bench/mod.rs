@@ -21,11 +21,29 @@ pub enum Pattern {
     All,
 }
 
+/// What to measure: through one hub, over bare zenoh (the baseline), or
+/// TCP client -> hub -> zenoh -> hub -> TCP client (the bridge).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Transports {
+    /// hub and zenoh
     Both,
     Hub,
     Zenoh,
+    Bridge,
+    /// hub, zenoh and bridge
+    All,
+}
+
+impl Transports {
+    fn list(self) -> &'static [&'static str] {
+        match self {
+            Transports::Both => &["hub", "zenoh"],
+            Transports::Hub => &["hub"],
+            Transports::Zenoh => &["zenoh"],
+            Transports::Bridge => &["bridge"],
+            Transports::All => &["hub", "zenoh", "bridge"],
+        }
+    }
 }
 
 #[derive(Debug, Args)]
@@ -114,8 +132,6 @@ pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("bench");
     let mut results = Vec::new();
-    let hub = args.transport != Transports::Zenoh;
-    let zenoh = args.transport != Transports::Hub;
     let patterns: &[Pattern] = match args.pattern {
         Pattern::All => &[Pattern::Latency, Pattern::Throughput, Pattern::Fanout],
         Pattern::Latency => &[Pattern::Latency],
@@ -125,11 +141,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     for &pattern in patterns {
         match pattern {
             Pattern::Latency => {
-                if hub {
-                    results.extend(latency(&args, "hub")?);
-                }
-                if zenoh {
-                    results.extend(latency(&args, "zenoh")?);
+                for transport in args.transport.list() {
+                    results.extend(latency(&args, transport)?);
                 }
             }
             Pattern::Throughput | Pattern::Fanout => {
@@ -138,11 +151,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 } else {
                     1
                 };
-                if hub {
-                    results.push(flood(&args, "hub", subscribers)?);
-                }
-                if zenoh {
-                    results.push(flood(&args, "zenoh", subscribers)?);
+                for transport in args.transport.list() {
+                    results.push(flood(&args, transport, subscribers)?);
                 }
             }
             Pattern::All => {}
@@ -179,14 +189,32 @@ fn sizes_arg(args: &BenchArgs) -> String {
         .join(",")
 }
 
-/// Where the roles of one transport meet: a fresh hub, or a zenoh endpoint.
-fn meeting_point(children: &mut Children, transport: &str) -> anyhow::Result<Vec<String>> {
+/// Where the roles of one transport meet: the arguments of the sending
+/// side and of the receiving side (two bridged hubs for "bridge").
+fn meeting_point(
+    children: &mut Children,
+    transport: &str,
+) -> anyhow::Result<(Vec<String>, Vec<String>)> {
     Ok(match transport {
-        "hub" => vec!["--hub".into(), children.hub()?],
-        _ => vec![
-            "--endpoint".into(),
-            format!("tcp/127.0.0.1:{}", free_port()?),
-        ],
+        "hub" => {
+            let hub = vec!["--hub".into(), children.hub(&[])?];
+            (hub.clone(), hub)
+        }
+        "bridge" => {
+            let zenoh = format!("tcp/127.0.0.1:{}", free_port()?);
+            let sender =
+                children.hub(&["--zenoh", "--domain", "bench", "--zenoh-listen", &zenoh])?;
+            let receiver =
+                children.hub(&["--zenoh", "--domain", "bench", "--zenoh-connect", &zenoh])?;
+            (vec!["--hub".into(), sender], vec!["--hub".into(), receiver])
+        }
+        _ => {
+            let endpoint = vec![
+                "--endpoint".into(),
+                format!("tcp/127.0.0.1:{}", free_port()?),
+            ];
+            (endpoint.clone(), endpoint)
+        }
     })
 }
 
@@ -199,17 +227,17 @@ fn with_args<'a>(base: &'a [String], extra: &[&'a str]) -> Vec<&'a str> {
 
 fn latency(args: &BenchArgs, transport: &str) -> anyhow::Result<Vec<BenchResult>> {
     let mut children = Children::default();
-    let at = meeting_point(&mut children, transport)?;
+    let (sender, receiver) = meeting_point(&mut children, transport)?;
     let (echo_role, ping_role) = match transport {
-        "hub" => (Role::Echo, Role::Ping),
-        _ => (Role::ZenohEcho, Role::ZenohPing),
+        "zenoh" => (Role::ZenohEcho, Role::ZenohPing),
+        _ => (Role::Echo, Role::Ping),
     };
-    let echo = children.role(echo_role, &with_args(&at, &[]))?;
+    let echo = children.role(echo_role, &with_args(&receiver, &[]))?;
     children.wait_ready(echo)?;
     let (sizes, iterations) = (sizes_arg(args), args.iterations.to_string());
     let ping = children.role(
         ping_role,
-        &with_args(&at, &["--sizes", &sizes, "--iterations", &iterations]),
+        &with_args(&sender, &["--sizes", &sizes, "--iterations", &iterations]),
     )?;
     children
         .json_lines(ping)?
@@ -248,21 +276,21 @@ fn sink_reports(children: &mut Children, sinks: Vec<usize>) -> anyhow::Result<Ve
 /// One publisher flooding `subscribers` sinks; each sink reports its count.
 fn flood(args: &BenchArgs, transport: &str, subscribers: usize) -> anyhow::Result<BenchResult> {
     let mut children = Children::default();
-    let at = meeting_point(&mut children, transport)?;
+    let (sender, receiver) = meeting_point(&mut children, transport)?;
     let (count, size, peers) = (
         args.count.to_string(),
         args.size.to_string(),
         subscribers.to_string(),
     );
     let flood_args = with_args(
-        &at,
+        &sender,
         &["--count", &count, "--size", &size, "--peers", &peers],
     );
     // The zenoh flood listens and waits for its sinks; the hub flood needs
     // its sinks subscribed first.
     let zenoh_flood = match transport {
-        "hub" => None,
-        _ => Some(children.role(Role::ZenohFlood, &flood_args)?),
+        "zenoh" => Some(children.role(Role::ZenohFlood, &flood_args)?),
+        _ => None,
     };
     let mut sinks = Vec::new();
     for id in 0..subscribers {
@@ -272,7 +300,7 @@ fn flood(args: &BenchArgs, transport: &str, subscribers: usize) -> anyhow::Resul
             Role::Sink
         };
         let id = id.to_string();
-        let sink = children.role(role, &with_args(&at, &["--id", &id]))?;
+        let sink = children.role(role, &with_args(&receiver, &["--id", &id]))?;
         children.wait_ready(sink)?;
         sinks.push(sink);
     }

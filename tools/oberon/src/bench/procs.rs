@@ -33,9 +33,11 @@ impl Children {
         Ok(self.procs.len() - 1)
     }
 
-    /// Starts a hub on a free port; returns its address.
-    pub fn hub(&mut self) -> anyhow::Result<String> {
-        let i = self.spawn("hub".into(), &["hub", "--listen", "127.0.0.1:0"])?;
+    /// Starts a hub on a free port with `extra` arguments; returns its address.
+    pub fn hub(&mut self, extra: &[&str]) -> anyhow::Result<String> {
+        let mut args = vec!["hub", "--listen", "127.0.0.1:0"];
+        args.extend_from_slice(extra);
+        let i = self.spawn("hub".into(), &args)?;
         let line = self.next_line(i)?;
         match line.strip_prefix("commhub listening on ") {
             Some(addr) => Ok(addr.trim().to_owned()),
