@@ -113,9 +113,13 @@ pub(crate) async fn run(
     }
 }
 
+/// Declared publishers by key, so that a key is resolved once, not per frame.
+const PUBLISHERS_KEPT: usize = 4096;
+
 /// Frames the router queued for zenoh, put under their keys.
 async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> String {
     let mut batch = Batch::default();
+    let mut publishers: HashMap<String, zenoh::pubsub::Publisher<'static>> = HashMap::new();
     loop {
         if let Err(reason) = queue.take(&mut batch).await {
             return reason;
@@ -126,12 +130,28 @@ async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> 
             };
             let Ok(h) = frame.header() else { continue };
             let key = keys::message_key(domain, h.name, h.source, h.dest);
-            let put = session
-                .put(&key, zenoh::bytes::ZBytes::from(bytes))
-                .congestion_control(CongestionControl::Block)
-                .await;
-            if let Err(e) = put {
-                tracing::warn!("zenoh bridge: put on {key} failed: {e}");
+            if !publishers.contains_key(&key) {
+                if publishers.len() >= PUBLISHERS_KEPT {
+                    publishers.clear();
+                }
+                match session
+                    .declare_publisher(key.clone())
+                    .congestion_control(CongestionControl::Block)
+                    .await
+                {
+                    Ok(p) => {
+                        publishers.insert(key.clone(), p);
+                    }
+                    Err(e) => {
+                        tracing::warn!("zenoh bridge: no publisher for {key}: {e}");
+                        continue;
+                    }
+                }
+            }
+            if let Some(publisher) = publishers.get(&key) {
+                if let Err(e) = publisher.put(zenoh::bytes::ZBytes::from(bytes)).await {
+                    tracing::warn!("zenoh bridge: put on {key} failed: {e}");
+                }
             }
         }
         queue.written();
