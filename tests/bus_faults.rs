@@ -440,3 +440,25 @@ async fn non_loopback_needs_a_token_and_a_wrong_token_is_refused() {
     assert!(right.is_ok(), "{right:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[tokio::test]
+async fn without_reconnect_a_lost_hub_ends_every_subscription() {
+    let mut hub = Hub::start();
+    let client = Comms::connect(hub.opts("oneshot").reconnect(false))
+        .await
+        .expect("connect");
+    let mut sub = client.subscribe(&HEADING);
+    sub.ready().await;
+    hub.proc.kill9();
+    assert!(within("the stream to end", sub.recv()).await.is_none());
+    let late = client.subscribe(&HEADING).recv().await;
+    assert!(
+        late.is_none(),
+        "a subscription made after the end ends at once"
+    );
+    let err = client
+        .publish(&HEADING, &heading(0.0))
+        .await
+        .expect_err("closed");
+    assert!(err.to_string().contains("closed"), "{err}");
+}

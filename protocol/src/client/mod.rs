@@ -74,6 +74,8 @@ pub(crate) struct Inner {
     next_nonce: AtomicU64,
     barriers: Mutex<HashMap<u64, oneshot::Sender<()>>>,
     dropped: AtomicU64,
+    /// The link is gone for good: new subscriptions end at once.
+    closed: std::sync::atomic::AtomicBool,
     events: broadcast::Sender<CommsEvent>,
     connected: watch::Sender<bool>,
     shutdown: watch::Sender<bool>,
@@ -101,6 +103,14 @@ impl Inner {
 
     fn is_shut_down(&self) -> bool {
         *self.shutdown.borrow()
+    }
+
+    /// No more link: publishers get `Closed`, subscriptions end (`None`).
+    fn close_for_good(&self) {
+        self.outbox.close();
+        self.closed.store(true, Ordering::Release);
+        lock(&self.subs).clear();
+        self.subs_version.fetch_add(1, Ordering::AcqRel);
     }
 
     /// Sends a Subscribe for every live subscription (after a reconnect).
@@ -156,6 +166,7 @@ impl Comms {
             next_nonce: AtomicU64::new(1),
             barriers: Mutex::new(HashMap::new()),
             dropped: AtomicU64::new(0),
+            closed: std::sync::atomic::AtomicBool::new(false),
             events,
             connected: watch::Sender::new(true),
             shutdown: watch::Sender::new(false),
@@ -323,6 +334,9 @@ impl Comms {
         let inner = self.inner();
         let (tx, rx) = tokio::sync::mpsc::channel(inner.opts.subscription_capacity);
         let id = inner.next_sub_id.fetch_add(1, Ordering::Relaxed);
+        if inner.closed.load(Ordering::Acquire) {
+            return (id, rx); // tx dropped: the stream ends at once
+        }
         lock(&inner.subs).push(SubEntry {
             id,
             route: Route {
@@ -410,7 +424,7 @@ async fn supervise(inner: Arc<Inner>, first: tokio::net::TcpStream) {
             tracing::warn!(process = %inner.opts.name, hub = %inner.opts.hub, "link to hub lost: {reason}");
             let _ = inner.events.send(CommsEvent::Disconnected { reason });
             if !inner.opts.reconnect {
-                inner.outbox.close();
+                inner.close_for_good();
                 return;
             }
         }
@@ -431,7 +445,7 @@ async fn supervise(inner: Arc<Inner>, first: tokio::net::TcpStream) {
                     reason, message, ..
                 }) if !matches!(reason, RefuseReason::NameInUse) => {
                     tracing::error!(process = %inner.opts.name, "hub refused reconnect: {message}");
-                    inner.outbox.close();
+                    inner.close_for_good();
                     return;
                 }
                 Err(e) => {
