@@ -1,0 +1,179 @@
+//! One PID loop with derivative on the measurement, conditional-integration
+//! anti-windup and output limits.
+
+use serde::{Deserialize, Serialize};
+
+/// Gains and limits of one loop (`[pid.heading]`, `[pid.depth]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoopSettings {
+    pub kp: f64,
+    pub ki: f64,
+    pub kd: f64,
+    /// Output limit: the output stays in -limit..limit (thruster demand).
+    pub limit: f64,
+    /// Bound on the integral term's contribution to the output.
+    pub integral_limit: f64,
+}
+
+/// A PID loop's state.
+#[derive(Debug, Clone)]
+pub struct Pid {
+    pub settings: LoopSettings,
+    integral: f64,
+    last_measurement: Option<f64>,
+    last_output: f64,
+}
+
+impl Pid {
+    pub fn new(settings: LoopSettings) -> Pid {
+        Pid {
+            settings,
+            integral: 0.0,
+            last_measurement: None,
+            last_output: 0.0,
+        }
+    }
+
+    pub fn set_gains(&mut self, kp: f64, ki: f64, kd: f64) {
+        self.settings.kp = kp;
+        self.settings.ki = ki;
+        self.settings.kd = kd;
+        self.clamp_integral();
+    }
+
+    /// Forgets the integral and the derivative history (after a stop).
+    pub fn reset(&mut self) {
+        self.integral = 0.0;
+        self.last_measurement = None;
+        self.last_output = 0.0;
+    }
+
+    pub fn integral_term(&self) -> f64 {
+        self.settings.ki * self.integral
+    }
+
+    fn clamp_integral(&mut self) {
+        let s = &self.settings;
+        if s.ki > 0.0 {
+            let bound = s.integral_limit / s.ki;
+            self.integral = self.integral.clamp(-bound, bound);
+        }
+    }
+
+    /// One step: `error` is set point minus measurement (already wrapped
+    /// for angles), `delta` the change of the measurement since the last
+    /// step (wrapped too), `dt` seconds since the last step.
+    pub fn step(&mut self, error: f64, measurement_change: Option<f64>, dt: f64) -> f64 {
+        let s = self.settings;
+        let derivative = match measurement_change {
+            Some(d) if dt > 0.0 => -d / dt,
+            _ => 0.0,
+        };
+        // Anti-windup by conditional integration: while the output is
+        // saturated, integrate only errors that drive it out of saturation.
+        let saturated_high = self.last_output >= s.limit && error > 0.0;
+        let saturated_low = self.last_output <= -s.limit && error < 0.0;
+        if dt > 0.0 && !(saturated_high || saturated_low) {
+            self.integral += error * dt;
+            self.clamp_integral();
+        }
+        let out = s.kp * error + s.ki * self.integral + s.kd * derivative;
+        self.last_output = out.clamp(-s.limit, s.limit);
+        self.last_output
+    }
+
+    /// A step for a scalar measurement: keeps its own history for the derivative.
+    pub fn step_measured(&mut self, setpoint: f64, measurement: f64, dt: f64) -> f64 {
+        let change = self.last_measurement.map(|m| measurement - m);
+        self.last_measurement = Some(measurement);
+        self.step(setpoint - measurement, change, dt)
+    }
+
+    /// A step for an angle: error and derivative wrapped to (-pi, pi].
+    pub fn step_angle(&mut self, setpoint: f64, measurement: f64, dt: f64) -> f64 {
+        let change = self.last_measurement.map(|m| wrap_pi(measurement - m));
+        self.last_measurement = Some(measurement);
+        self.step(wrap_pi(setpoint - measurement), change, dt)
+    }
+}
+
+/// An angle wrapped to (-pi, pi].
+pub fn wrap_pi(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn loop_settings() -> LoopSettings {
+        LoopSettings {
+            kp: 1.0,
+            ki: 0.5,
+            kd: 0.0,
+            limit: 0.5,
+            integral_limit: 0.3,
+        }
+    }
+
+    #[test]
+    fn heading_error_is_wrapped() {
+        assert_eq!(wrap_pi(PI), PI);
+        assert_eq!(wrap_pi(-PI), PI);
+        assert!((wrap_pi(0.1 - (2.0 * PI - 0.1)) - 0.2).abs() < 1e-12);
+        let mut pid = Pid::new(LoopSettings {
+            ki: 0.0,
+            limit: 10.0,
+            ..loop_settings()
+        });
+        // Set point 179 deg, heading -179 deg: the short way is 2 deg
+        // clockwise (-2 deg), not 358 deg anticlockwise.
+        let out = pid.step_angle(179f64.to_radians(), -179f64.to_radians(), 0.05);
+        assert!((out - (-2f64).to_radians()).abs() < 1e-9, "{out}");
+    }
+
+    #[test]
+    fn output_is_limited() {
+        let mut pid = Pid::new(loop_settings());
+        assert_eq!(pid.step(100.0, None, 0.05), 0.5);
+        assert_eq!(pid.step(-100.0, None, 0.05), -0.5);
+    }
+
+    #[test]
+    fn integral_does_not_wind_up_while_saturated() {
+        // No integral bound: only the anti-windup keeps the integral small.
+        let mut pid = Pid::new(LoopSettings {
+            integral_limit: 1e9,
+            ..loop_settings()
+        });
+        for _ in 0..1000 {
+            pid.step(10.0, None, 0.05);
+        }
+        // Saturated from the first step: nothing integrated after it
+        // (without anti-windup the term would be 0.5 * 10 * 50 = 250).
+        assert!(pid.integral_term() <= 0.5 * 10.0 * 0.05 + 1e-12);
+        // The error reverses: the output leaves saturation at once.
+        let out = pid.step(-0.2, None, 0.05);
+        assert!(out < 0.5 - 0.4, "{out}");
+    }
+
+    #[test]
+    fn integral_is_bounded() {
+        let mut pid = Pid::new(LoopSettings {
+            limit: 100.0,
+            ..loop_settings()
+        });
+        for _ in 0..10_000 {
+            pid.step(0.1, None, 0.05);
+        }
+        assert!((pid.integral_term() - 0.3).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,137 @@
+//! End to end: the vehicle suite flies. With mission time at 4x, the helm
+//! takes the vehicle to the first waypoints (checked against the sim's
+//! SIM_TRUTH, which only the sim knows) and holds depth within 0.2 m.
+
+mod suite_support;
+
+use std::time::Duration;
+
+use oberon_protocol::payloads::{PidMode, PidSetpoint, PID_SETPOINT, PID_STATUS, SIM_TRUTH};
+use oberon_protocol::{Comms, Options};
+use suite_support::{mission, Launch};
+
+/// The first two waypoints of missions/test-fast.toml, and its depth.
+const WAYPOINTS: [[f64; 2]; 2] = [[9.0, 3.0], [9.0, 7.0]];
+const DEPTH: f64 = 1.0;
+const TIME_SCALE: f64 = 4.0;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_vehicle_reaches_the_first_waypoints_and_holds_depth() {
+    let mut l = Launch::start(&[&mission("test-fast.toml")]);
+    l.wait_hub();
+    for name in ["sim", "sampler", "vsi", "pid"] {
+        l.wait_started(name);
+    }
+    let comms = Comms::connect(Options::new("observer", &l.hub))
+        .await
+        .expect("connect");
+    let mut truths = comms.subscribe(&SIM_TRUTH).from("sim");
+    let mut statuses = comms.subscribe(&PID_STATUS).from("pid");
+    truths.ready().await;
+    statuses.ready().await;
+
+    // Follow the truth: each waypoint in turn comes within 1 m (the helm's
+    // radius is 0.75 m on its dead reckoning).
+    let mut next = 0;
+    let mut first_stamp = None;
+    let mut reached_at = Vec::new();
+    let mut depth_errors = Vec::new();
+    let flight = async {
+        while let Some(m) = truths.recv().await {
+            let t = m.expect("SIM_TRUTH decodes");
+            let stamp = t.header.stamp;
+            let start = *first_stamp.get_or_insert(stamp);
+            // Mission seconds since the first truth.
+            let mission_t = (stamp - start) as f64 * 1e-9 * TIME_SCALE;
+            let v = t.value;
+            if next < WAYPOINTS.len() {
+                let [x, y] = WAYPOINTS[next];
+                if (v.x - x).hypot(v.y - y) < 1.0 {
+                    reached_at.push(mission_t);
+                    next += 1;
+                }
+            }
+            // Steady state: from 30 mission seconds on (the dive from the
+            // surface takes about 10 s), over 20 mission seconds.
+            if mission_t > 30.0 {
+                depth_errors.push((v.depth - DEPTH).abs());
+            }
+            if next == WAYPOINTS.len() && mission_t > 50.0 {
+                return;
+            }
+        }
+    };
+    if tokio::time::timeout(Duration::from_secs(60), flight)
+        .await
+        .is_err()
+    {
+        panic!(
+            "timed out: reached {reached_at:?} of {WAYPOINTS:?}; output:\n{}",
+            l.dump()
+        );
+    }
+    assert_eq!(reached_at.len(), 2, "{reached_at:?}");
+    assert!(reached_at[0] < reached_at[1]);
+    assert!(depth_errors.len() > 100, "{} samples", depth_errors.len());
+    let worst = depth_errors.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        worst < 0.2,
+        "depth off by up to {worst:.3} m in steady state"
+    );
+
+    // The pid reports helm mode past the first waypoint, with its thrusters running.
+    let status = tokio::time::timeout(Duration::from_secs(10), async {
+        loop {
+            let s = statuses
+                .recv()
+                .await
+                .expect("PID_STATUS")
+                .expect("decodes")
+                .value;
+            if s.waypoint.is_some_and(|w| w >= 1) && s.stopped.is_none() {
+                return s;
+            }
+        }
+    })
+    .await
+    .expect("PID_STATUS past waypoint 0");
+    assert_eq!(status.mode, PidMode::Helm);
+    assert!((status.depth_setpoint - DEPTH).abs() < 1e-12);
+
+    // Manual mode at run time: the operator's heading is taken and held.
+    let west = std::f64::consts::PI;
+    comms
+        .publish(
+            &PID_SETPOINT,
+            &PidSetpoint {
+                mode: Some(PidMode::Manual),
+                heading: Some(west),
+                surge: Some(0.0),
+                depth: None,
+            },
+        )
+        .await
+        .expect("publish");
+    let turned = tokio::time::timeout(Duration::from_secs(30), async {
+        let mut manual = false;
+        loop {
+            tokio::select! {
+                Some(Ok(s)) = statuses.recv() => {
+                    manual = s.value.mode == PidMode::Manual && s.value.heading_setpoint == west;
+                }
+                Some(Ok(t)) = truths.recv() => {
+                    let off = (t.value.psi - west).rem_euclid(std::f64::consts::TAU);
+                    let off = off.min(std::f64::consts::TAU - off);
+                    if manual && off < 3f64.to_radians() && t.value.surge.abs() < 0.05 {
+                        return;
+                    }
+                }
+            }
+        }
+    })
+    .await;
+    assert!(
+        turned.is_ok(),
+        "the vehicle did not turn to the manual heading"
+    );
+}
