@@ -9,13 +9,18 @@
 //!   ([`absolute`], eq. 4.42);
 //! - the **AMF** (absolute map filter, EKF-SLAM, thesis ch. 2) in [`amf`];
 //! - online data association by NIS gating ([`association`]);
-//! - a loader for the UTIAS MRCLAM text files ([`mrclam`]) and an offline runner that
-//!   feeds a time-ordered event list through both filters ([`offline`]).
+//! - a loader for the UTIAS MRCLAM text files ([`mrclam`]); the incremental
+//!   [`mapper`] that feeds events one at a time through both filters, and the offline
+//!   runner over a time-ordered event list built on it ([`offline`]);
+//! - the bus process [`process::run`] (`run(config, shutdown)`), which drives the same
+//!   [`mapper`] from LANDMARK_OBS, HEADING and THRUSTER_CMD and publishes MAP_RELATIVE,
+//!   MAP_ABSOLUTE and VEHICLE_POSE for both filters.
 //!
-//! What it must not do: no networking, no bus, no threads or async, no clocks, and no
-//! I/O except reading the MRCLAM dataset files in [`mrclam`]. The bus process wrapper
-//! (`run(config, shutdown)`) and the CLI live elsewhere and call the functions here.
-//! Bad input (files, observations, configurations) yields a [`GpfError`], never a panic.
+//! What it must not do: the [`process`] module is the only part that talks to the bus
+//! (or uses async, clocks or threads); every other module is pure mathematics with no
+//! I/O except reading the MRCLAM dataset files in [`mrclam`]. The CLI lives in
+//! `tools/oberon` and calls the functions here. Bad input (files, observations,
+//! messages, configurations) yields an error, never a panic.
 
 pub mod absolute;
 pub mod acrm;
@@ -25,11 +30,13 @@ pub mod constraints;
 pub mod error;
 pub mod gpf;
 pub mod linalg;
+pub mod mapper;
 pub mod metrics;
 pub mod mrclam;
 pub mod network;
 pub mod observation;
 pub mod offline;
+pub mod process;
 pub mod projection;
 pub mod rmf;
 pub mod scheduler;
@@ -41,9 +48,10 @@ pub use association::{Association, AssociationConfig, Associator, Candidate, Lab
 pub use constraints::{ConstraintCounts, ConstraintRow, ExternalConstraint, Loop, LoopRule};
 pub use error::GpfError;
 pub use gpf::{Gpf, GpfConfig};
+pub use mapper::{History, Mapper, Step};
 pub use network::MapNetwork;
 pub use observation::{LandmarkId, VlmObservation};
-pub use offline::{run_offline, Event, OfflineConfig, OfflineResult};
+pub use offline::{run_offline, run_offline_with_history, Event, OfflineConfig, OfflineResult};
 pub use projection::{project, ConstrainedMap};
 pub use rmf::{RelativeState, Rmf, RmfUpdate};
 pub use scheduler::{SchedulePolicy, Scheduler};

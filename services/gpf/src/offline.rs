@@ -1,10 +1,11 @@
 //! The offline runner: feeds a time-ordered event stream through the GPF and the AMF
-//! side by side and returns both maps, for the future `oberon map run` CLI.
+//! side by side (one [`Mapper`]) and returns both maps, for `oberon map run`.
 //!
 //! [`Event`] deserialises the JSONL input format one object per line, e.g.
 //! `{"t":..,"type":"landmark","range":..,"bearing":..,"sigma_range":..,"sigma_bearing":..,"label":..}`,
 //! `{"t":..,"type":"heading","psi":..,"sigma":..}`, `{"t":..,"type":"odometry","v":..,"w":..}`,
-//! `{"t":..,"type":"truth","x":..,"y":..,"psi":..}`, `{"type":"landmark_truth","id":..,"x":..,"y":..}`.
+//! `{"t":..,"type":"truth","x":..,"y":..,"psi":..}`, `{"type":"landmark_truth","id":..,"x":..,"y":..}`,
+//! and `{"t":..,"type":"moving","moving":true|false}` for sources without odometry.
 //!
 //! Motion: the odometry rate `(v, w)` holds until the next odometry event. While it is
 //! non-zero the vehicle is moving: the AMF predicts with process noise and the ACRM
@@ -13,19 +14,18 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use crate::absolute::{AbsoluteLandmark, AbsoluteMap, Seed, Traversal, VehicleFix};
-use crate::amf::{Amf, AmfConfig, AmfOutcome, VehicleModel};
-use crate::association::{
-    range_bearing_candidate, Association, AssociationConfig, Associator, LabelPolicy,
-};
+use crate::absolute::{AbsoluteLandmark, VehicleFix};
+use crate::amf::AmfConfig;
+use crate::association::AssociationConfig;
 use crate::constraints::ConstraintCounts;
 use crate::error::GpfError;
-use crate::gpf::{Gpf, GpfConfig};
+use crate::gpf::GpfConfig;
+use crate::mapper::{History, Mapper};
 use crate::metrics::{map_errors, MapErrors};
-use crate::observation::{LandmarkId, VlmObservation};
+use crate::observation::LandmarkId;
 use crate::projection::ConstrainedStateOut;
 
 /// One input event.
@@ -66,6 +66,15 @@ pub enum Event {
         /// Yaw rate [rad/s].
         w: f64,
     },
+    /// The vehicle starts (`true`) or stops (`false`) moving, for sources without
+    /// odometry (move-then-stop, 6.3.2): while moving the AMF adds process noise and
+    /// the pairer does not pair across the move.
+    Moving {
+        /// Time [s].
+        t: f64,
+        /// Whether it moves from `t` on.
+        moving: bool,
+    },
     /// Ground-truth pose (metrics only).
     Truth {
         /// Time [s].
@@ -95,6 +104,7 @@ impl Event {
             Event::Landmark { t, .. }
             | Event::Heading { t, .. }
             | Event::Odometry { t, .. }
+            | Event::Moving { t, .. }
             | Event::Truth { t, .. } => Some(t),
             Event::LandmarkTruth { .. } => None,
         }
@@ -261,16 +271,18 @@ pub struct OfflineResult {
     pub stats: RunStats,
 }
 
-/// The GPF side's vehicle estimate for gating: the last fix, dead-reckoned since.
-#[derive(Clone, Copy, Debug)]
-struct GpfTrack {
-    p: Vector2<f64>,
-    cov: Matrix2<f64>,
+/// Runs both filters over `events` (sorted by time here, stably; landmark truth first)
+/// through a [`Mapper`].
+pub fn run_offline(events: &[Event], cfg: &OfflineConfig) -> Result<OfflineResult, GpfError> {
+    run_offline_with_history(events, cfg, false).map(|r| r.0)
 }
 
-/// Runs both filters over `events` (sorted by time here, stably; landmark truth first).
-#[allow(non_snake_case)]
-pub fn run_offline(events: &[Event], cfg: &OfflineConfig) -> Result<OfflineResult, GpfError> {
+/// [`run_offline`], also returning the [`History`] when `record` is set (for figures).
+pub fn run_offline_with_history(
+    events: &[Event],
+    cfg: &OfflineConfig,
+    record: bool,
+) -> Result<(OfflineResult, History), GpfError> {
     let mut evs: Vec<&Event> = events.iter().collect();
     for e in &evs {
         if let Some(t) = e.time() {
@@ -284,283 +296,19 @@ pub fn run_offline(events: &[Event], cfg: &OfflineConfig) -> Result<OfflineResul
             .unwrap_or(f64::NEG_INFINITY)
             .total_cmp(&b.time().unwrap_or(f64::NEG_INFINITY))
     });
-    let mut amf_cfg = cfg.amf;
-    let mut truth_track: Vec<(f64, Vector2<f64>)> = Vec::new();
-    let mut truth_lm: HashMap<LandmarkId, Vector2<f64>> = HashMap::new();
-    for e in &evs {
-        match **e {
-            Event::Truth { t, x, y, .. } => truth_track.push((t, Vector2::new(x, y))),
-            Event::LandmarkTruth { id, x, y } => {
-                truth_lm.insert(id, Vector2::new(x, y));
-            }
-            _ => {}
-        }
-    }
-    if cfg.initial_from_truth {
-        if let Some(Event::Truth { x, y, psi, .. }) = evs
-            .iter()
-            .find(|e| matches!(e, Event::Truth { .. }))
-            .map(|e| **e)
-        {
-            amf_cfg.x0 = [x, y];
-            amf_cfg.psi0 = psi;
-        }
-    }
-    let mut amf = Amf::new(amf_cfg)?;
-    let mut gpf = Gpf::new(cfg.gpf.clone())?;
-    let mut assoc_amf = Associator::new(cfg.association)?;
-    let mut assoc_gpf = Associator::new(cfg.association)?;
-    let mut out = OfflineResult::default();
-    let mut heading: Option<(f64, f64, f64)> = None; // psi, sigma, stamp
-    let (mut v, mut w) = (0.0_f64, 0.0_f64);
-    let mut t_now: Option<f64> = None;
-    let mut seed: Option<Seed> = match cfg.seed {
-        SeedPolicy::FirstSeen => None,
-        SeedPolicy::Fixed {
-            landmark,
-            x,
-            y,
-            var,
-        } => Some(Seed {
-            landmark,
-            p: Vector2::new(x, y),
-            P: Matrix2::identity() * var,
-        }),
+    let initial = if cfg.initial_from_truth {
+        evs.iter().find_map(|e| match **e {
+            Event::Truth { x, y, psi, .. } => Some([x, y, psi]),
+            _ => None,
+        })
+    } else {
+        None
     };
-    let mut abs_map: Option<AbsoluteMap> = None;
-    let mut gpf_extra: HashMap<LandmarkId, (Vector2<f64>, Matrix2<f64>)> = HashMap::new();
-    let p0 = Vector2::new(amf_cfg.x0[0], amf_cfg.x0[1]);
-    let mut track = GpfTrack {
-        p: p0,
-        cov: Matrix2::identity() * amf_cfg.sigma0_xy.powi(2),
-    };
-    let mut scan: Vec<(LandmarkId, VlmObservation)> = Vec::new();
-    let mut scan_t = f64::NAN;
-    let tol = cfg.gpf.pairing.simultaneity;
-
-    let finish_scan = |scan: &mut Vec<(LandmarkId, VlmObservation)>,
-                       t: f64,
-                       abs_map: &Option<AbsoluteMap>,
-                       track: &mut GpfTrack,
-                       out: &mut OfflineResult|
-     -> Result<(), GpfError> {
-        if let Some(m) = abs_map {
-            if let Some(fix) = m.vehicle_fix(t, scan)? {
-                track.p = Vector2::new(fix.x, fix.y);
-                track.cov = Matrix2::new(fix.cov[0], fix.cov[1], fix.cov[2], fix.cov[3]);
-                out.gpf.track.push(fix);
-            }
-        }
-        scan.clear();
-        Ok(())
-    };
-
+    let mut m = Mapper::new(cfg, initial, record)?;
     for e in evs {
-        let Some(t) = e.time() else { continue };
-        // advance the motion model to t
-        if let Some(t0) = t_now {
-            let dt = t - t0;
-            let moving = v.abs() > cfg.still_v || w.abs() > cfg.still_w;
-            if dt > 0.0 && moving {
-                let (psi, sig) = heading.map_or((0.0, 0.0), |h| (h.0, h.1));
-                amf.predict_odometry(v, w, dt, psi, sig * sig)?;
-                gpf.note_motion(t);
-                let (s, c) = psi.sin_cos();
-                track.p += Vector2::new(c, s) * (v * dt);
-                track.cov += Matrix2::identity() * (cfg.gpf_track_q * dt);
-            }
-        }
-        if t_now.is_none_or(|t0| t > t0) {
-            t_now = Some(t);
-        }
-        if !scan.is_empty() && (t - scan_t).abs() > tol {
-            finish_scan(&mut scan, scan_t, &abs_map, &mut track, &mut out)?;
-        }
-        match *e {
-            Event::Heading { t, psi, sigma } => {
-                if !(psi.is_finite() && sigma.is_finite() && sigma >= 0.0) {
-                    return Err(GpfError::InvalidObservation(format!(
-                        "bad heading at t={t}"
-                    )));
-                }
-                heading = Some((psi, sigma, t));
-                if cfg.amf_uses_heading && amf_cfg.model == VehicleModel::Pose && sigma > 0.0 {
-                    amf.update_heading(psi, sigma)?;
-                }
-            }
-            Event::Odometry { v: nv, w: nw, .. } => {
-                if !(nv.is_finite() && nw.is_finite()) {
-                    return Err(GpfError::InvalidObservation(format!(
-                        "bad odometry at t={t}"
-                    )));
-                }
-                v = nv;
-                w = nw;
-            }
-            Event::Truth { .. } | Event::LandmarkTruth { .. } => {}
-            Event::Landmark {
-                t,
-                range,
-                bearing,
-                sigma_range,
-                sigma_bearing,
-                label,
-            } => {
-                out.stats.landmark_obs += 1;
-                let Some((psi, sig, stamp)) = heading else {
-                    out.stats.no_heading += 1;
-                    continue;
-                };
-                let obs = VlmObservation {
-                    t,
-                    range,
-                    bearing,
-                    sigma_range,
-                    sigma_bearing,
-                    heading: psi,
-                    sigma_heading: sig,
-                    heading_stamp: stamp,
-                    label,
-                };
-                obs.validate()?;
-                // ---- AMF ----
-                let a = assoc_amf.associate(label, &amf.candidates(&obs), amf.world_point(&obs))?;
-                let amf_id = match a {
-                    Association::Labelled(id) | Association::Matched { id, .. } => Some(id),
-                    Association::Confirmed { id, .. } => Some(id),
-                    Association::Ambiguous(_) => {
-                        out.stats.ambiguous += 1;
-                        None
-                    }
-                    Association::Tentative { .. } => {
-                        out.stats.tentative += 1;
-                        None
-                    }
-                };
-                if let Some(id) = amf_id {
-                    match amf.observe(id, &obs)? {
-                        AmfOutcome::Updated { .. } => out.stats.amf_updates += 1,
-                        AmfOutcome::Initialised => out.stats.amf_initialised += 1,
-                        AmfOutcome::Rejected { .. } => out.stats.amf_rejected += 1,
-                    }
-                    let (p, c) = amf.vehicle();
-                    out.amf.track.push(TrackPoint {
-                        t,
-                        x: p.x,
-                        y: p.y,
-                        cov: crate::linalg::cov4(&c),
-                    });
-                }
-                // ---- GPF ----
-                let gid = if cfg.association.labels == LabelPolicy::Trust && label.is_some() {
-                    label
-                } else {
-                    let veh = (track.p, track.cov);
-                    let mut cands = Vec::new();
-                    if let Some(m) = &abs_map {
-                        for l in &m.landmarks {
-                            if let Some((p, c)) = m.get(l.id) {
-                                cands.extend(range_bearing_candidate(l.id, veh, (p, c), &obs));
-                            }
-                        }
-                    }
-                    for (&id, &(p, c)) in &gpf_extra {
-                        if abs_map.as_ref().is_none_or(|m| m.get(id).is_none()) {
-                            cands.extend(range_bearing_candidate(id, veh, (p, c), &obs));
-                        }
-                    }
-                    let th = obs.global_bearing();
-                    let (s, c) = th.sin_cos();
-                    let g = Matrix2::new(c, -range * s, s, range * c);
-                    let r =
-                        Matrix2::new(sigma_range.powi(2), 0.0, 0.0, obs.global_bearing_variance());
-                    let world = (
-                        track.p + Vector2::new(range * c, range * s),
-                        track.cov + g * r * g.transpose(),
-                    );
-                    match assoc_gpf.associate(None, &cands, world)? {
-                        Association::Matched { id, .. } | Association::Labelled(id) => Some(id),
-                        Association::Confirmed { id, p } => {
-                            gpf_extra.insert(id, (p, world.1));
-                            Some(id)
-                        }
-                        Association::Ambiguous(_) => {
-                            out.stats.ambiguous += 1;
-                            None
-                        }
-                        Association::Tentative { .. } => {
-                            out.stats.tentative += 1;
-                            None
-                        }
-                    }
-                };
-                let Some(gid) = gid else { continue };
-                if seed.is_none() {
-                    // default seed: the first landmark seen, where the vehicle estimate
-                    // and this observation put it
-                    let th = obs.global_bearing();
-                    let (s, c) = th.sin_cos();
-                    let g = Matrix2::new(c, -range * s, s, range * c);
-                    let r =
-                        Matrix2::new(sigma_range.powi(2), 0.0, 0.0, obs.global_bearing_variance());
-                    seed = Some(Seed {
-                        landmark: gid,
-                        p: track.p + Vector2::new(range * c, range * s),
-                        P: track.cov + g * r * g.transpose(),
-                    });
-                }
-                let ups = gpf.observe(gid, &obs)?;
-                out.stats.acrm_obs += ups.len();
-                scan.push((gid, obs));
-                scan_t = t;
-                if let Some(cm) = gpf.project_if_due(t)? {
-                    if let Some(sd) = &seed {
-                        if cm
-                            .states
-                            .iter()
-                            .any(|s| s.i == sd.landmark || s.j == sd.landmark)
-                        {
-                            abs_map = Some(AbsoluteMap::from_constrained(
-                                cm,
-                                sd,
-                                Traversal::BreadthFirst,
-                            )?);
-                        }
-                    }
-                }
-            }
-        }
+        m.push(e)?;
     }
-    if !scan.is_empty() {
-        finish_scan(&mut scan, scan_t, &abs_map, &mut track, &mut out)?;
-    }
-    // final projection and outputs
-    let t_end = t_now.unwrap_or(0.0);
-    if !gpf.rmf().states().is_empty() {
-        gpf.request_projection();
-        let cm = gpf.project_now(t_end)?;
-        out.gpf.relative = cm.output();
-        out.gpf.constraints = cm.counts.clone();
-        out.gpf.max_loop_residual = cm.max_residual;
-        if let Some(sd) = &seed {
-            if cm
-                .states
-                .iter()
-                .any(|s| s.i == sd.landmark || s.j == sd.landmark)
-            {
-                let m = AbsoluteMap::from_constrained(cm, sd, Traversal::BreadthFirst)?;
-                out.gpf.landmarks = m.landmarks.clone();
-                out.gpf.unreachable = m.unreachable.clone();
-            }
-        }
-    }
-    out.gpf.projections = gpf.projections();
-    out.gpf.seed = seed.map(|s| s.landmark);
-    out.amf.landmarks = amf.landmarks();
-    if !truth_lm.is_empty() {
-        out.metrics = Some(metrics(&out, &truth_lm, &truth_track));
-    }
-    Ok(out)
+    m.finish()
 }
 
 fn interp(track: &[(f64, Vector2<f64>)], t: f64) -> Option<Vector2<f64>> {
@@ -585,7 +333,7 @@ fn track_rmse(pts: &[(f64, f64, f64)], truth: &[(f64, Vector2<f64>)]) -> Option<
     (!e.is_empty()).then(|| (e.iter().sum::<f64>() / e.len() as f64).sqrt())
 }
 
-fn metrics(
+pub(crate) fn metrics(
     out: &OfflineResult,
     truth: &HashMap<LandmarkId, Vector2<f64>>,
     track: &[(f64, Vector2<f64>)],

@@ -23,7 +23,7 @@ use crate::constraints::{
     LoopRule,
 };
 use crate::error::GpfError;
-use crate::linalg::{cov4, symmetrise};
+use crate::linalg::{cov4, solve2m, sym2, symmetrise};
 use crate::observation::LandmarkId;
 use crate::rmf::{RelativeState, Rmf};
 
@@ -136,7 +136,154 @@ pub fn project_submap(
     counts.external = externals.len();
     rows.extend(ext);
     counts.rows = rows.len();
+    if rule == LoopRule::CycleBasis && externals.is_empty() {
+        // the cycle basis spans the whole cycle space: the fast, equivalent path
+        match project_cycle_space(states.clone(), &rows, counts.clone()) {
+            Ok(cm) => return Ok(cm),
+            Err(GpfError::Numerical(_)) => {} // fall back to the general solve
+            Err(e) => return Err(e),
+        }
+    }
     project(states, &rows, counts, rank_tol)
+}
+
+/// The projection (eq. 4.34-4.37) when C is an independent basis of the network's
+/// whole cycle space and there are no external constraints, computed in landmark
+/// coordinates.
+///
+/// Then `{p : C p = 0}` is exactly the range of the incidence map `A x = (x_j - x_i)`
+/// over landmark positions x (one landmark per component held at the origin, since
+/// only differences are observable). The projection (4.34) is the `P_r^-1`-weighted
+/// least-squares point of that subspace, so `p_rc = A x^`, with
+/// `x^ = (A^T P_r^-1 A)^-1 A^T P_r^-1 p_r`, and (4.35) becomes
+/// `P_rc = A (A^T P_r^-1 A)^-1 A^T`. `A^T P_r^-1 A` is the sparse 2(V-c) information
+/// matrix of the landmarks, assembled from the 2x2 blocks of the block-diagonal
+/// `P_r`; it is factorised by Cholesky. This costs O(V^3) instead of the
+/// O(R^2 n + n^2 R) of forming `P_rc` through `C P_r C^T` with R = 2(E - V + c) rows,
+/// which is what makes a 100-landmark sub-map take milliseconds. The result is the same
+/// map (tested against [`project`]).
+#[allow(non_snake_case)]
+pub fn project_cycle_space(
+    states: Vec<RelativeState>,
+    rows: &[ConstraintRow],
+    mut counts: ConstraintCounts,
+) -> Result<ConstrainedMap, GpfError> {
+    let n = states.len();
+    // landmarks in first-seen order, and their adjacency
+    let mut index: std::collections::HashMap<LandmarkId, usize> = std::collections::HashMap::new();
+    let mut ends: Vec<(usize, usize)> = Vec::with_capacity(n);
+    for s in &states {
+        let mut slot = |id: LandmarkId| {
+            let next = index.len();
+            *index.entry(id).or_insert(next)
+        };
+        let (a, b) = (slot(s.i), slot(s.j));
+        ends.push((a, b));
+    }
+    let v = index.len();
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); v];
+    for &(a, b) in &ends {
+        adj[a].push(b);
+        adj[b].push(a);
+    }
+    // one gauge landmark per component (the first seen) stays at the origin; the
+    // others get unknowns
+    let mut unknown: Vec<Option<usize>> = vec![None; v];
+    let mut seen = vec![false; v];
+    let mut m = 0usize;
+    for root in 0..v {
+        if seen[root] {
+            continue;
+        }
+        seen[root] = true;
+        let mut stack = vec![root];
+        while let Some(a) = stack.pop() {
+            for &b in &adj[a] {
+                if !seen[b] {
+                    seen[b] = true;
+                    unknown[b] = Some(m);
+                    m += 1;
+                    stack.push(b);
+                }
+            }
+        }
+    }
+    // information matrix J = A^T P_r^-1 A and vector g = A^T P_r^-1 p_r
+    let mut J = DMatrix::<f64>::zeros(2 * m, 2 * m);
+    let mut g = DVector::<f64>::zeros(2 * m);
+    for (s, &(a, b)) in states.iter().zip(&ends) {
+        let W = solve2m(&s.P_r, &Matrix2::identity())
+            .map_err(|_| GpfError::Numerical("a relative state covariance is singular".into()))?;
+        let W = sym2(&W);
+        let wz = W * s.p_r;
+        let (ua, ub) = (unknown[a], unknown[b]);
+        if let Some(ub) = ub {
+            let mut blk = J.fixed_view_mut::<2, 2>(2 * ub, 2 * ub);
+            blk += W;
+            g[2 * ub] += wz.x;
+            g[2 * ub + 1] += wz.y;
+        }
+        if let Some(ua) = ua {
+            let mut blk = J.fixed_view_mut::<2, 2>(2 * ua, 2 * ua);
+            blk += W;
+            g[2 * ua] -= wz.x;
+            g[2 * ua + 1] -= wz.y;
+        }
+        if let (Some(ua), Some(ub)) = (ua, ub) {
+            let mut blk = J.fixed_view_mut::<2, 2>(2 * ua, 2 * ub);
+            blk -= W;
+            let mut blk = J.fixed_view_mut::<2, 2>(2 * ub, 2 * ua);
+            blk -= W;
+        }
+    }
+    let (x, S) = if m > 0 {
+        let chol = J.cholesky().ok_or_else(|| {
+            GpfError::Numerical("the landmark information matrix is not positive definite".into())
+        })?;
+        let x = chol.solve(&g);
+        let S = inverse_from_cholesky(&chol.l());
+        (x, S)
+    } else {
+        (DVector::zeros(0), DMatrix::zeros(0, 0))
+    };
+    let pos =
+        |a: usize| unknown[a].map_or_else(Vector2::zeros, |u| Vector2::new(x[2 * u], x[2 * u + 1]));
+    // eq. 4.34 in landmark coordinates: p_rc = x_j - x_i
+    let p_rc: Vec<Vector2<f64>> = ends.iter().map(|&(a, b)| pos(b) - pos(a)).collect();
+    // eq. 4.35: P_rc(k, l) = D_k S D_l^T, D_k = e_j - e_i
+    let sblk = |p: Option<usize>, q: Option<usize>| -> Matrix2<f64> {
+        match (p, q) {
+            (Some(p), Some(q)) => S.fixed_view::<2, 2>(2 * p, 2 * q).into_owned(),
+            _ => Matrix2::zeros(),
+        }
+    };
+    let mut P_rc = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    for k in 0..n {
+        let (ka, kb) = (unknown[ends[k].0], unknown[ends[k].1]);
+        for l in k..n {
+            let (la, lb) = (unknown[ends[l].0], unknown[ends[l].1]);
+            let blk = sblk(kb, lb) - sblk(kb, la) - sblk(ka, lb) + sblk(ka, la);
+            P_rc.fixed_view_mut::<2, 2>(2 * k, 2 * l).copy_from(&blk);
+            if l != k {
+                P_rc.fixed_view_mut::<2, 2>(2 * l, 2 * k)
+                    .copy_from(&blk.transpose());
+            }
+        }
+    }
+    symmetrise(&mut P_rc);
+    // fundamental cycles are independent: every row is kept
+    counts.rank = rows.len();
+    let max_residual = rows
+        .iter()
+        .map(|r| (r.b - r.terms.iter().map(|(k, c)| (c * p_rc[*k])[0]).sum::<f64>()).abs())
+        .fold(0.0, f64::max);
+    Ok(ConstrainedMap {
+        states,
+        p_rc,
+        P_rc,
+        counts,
+        max_residual,
+    })
 }
 
 /// The projection itself (eq. 4.34-4.38) on explicit rows.
@@ -240,6 +387,45 @@ pub fn project(
         counts,
         max_residual,
     })
+}
+
+/// The landmark covariance `S = J^-1` from the Cholesky factor `L` of `J = L L^T`:
+/// `W = L^-1` by forward substitution (lower triangular, so each column starts at its
+/// diagonal), then `S = W^T W` (upper half, mirrored): m^3/3 operations instead of the
+/// 2 m^3 of two triangular solves against the identity.
+fn inverse_from_cholesky(l: &DMatrix<f64>) -> DMatrix<f64> {
+    let m = l.nrows();
+    // column-major storage: lt's column i is L's row i, contiguous
+    let lt = l.transpose();
+    let lt = lt.as_slice();
+    let mut w = vec![0.0_f64; m * m];
+    for j in 0..m {
+        let col = j * m;
+        w[col + j] = 1.0 / lt[j * m + j];
+        for i in j + 1..m {
+            let row = &lt[i * m + j..i * m + i]; // L[i, j..i]
+            let acc: f64 = row
+                .iter()
+                .zip(&w[col + j..col + i])
+                .map(|(a, b)| a * b)
+                .sum();
+            w[col + i] = -acc / lt[i * m + i];
+        }
+    }
+    let mut s = DMatrix::<f64>::zeros(m, m);
+    for a in 0..m {
+        for b in a..m {
+            // W[k, a] = 0 for k < a, so the sum starts at k = b
+            let acc: f64 = w[a * m + b..(a + 1) * m]
+                .iter()
+                .zip(&w[b * m + b..(b + 1) * m])
+                .map(|(x, y)| x * y)
+                .sum();
+            s[(a, b)] = acc;
+            s[(b, a)] = acc;
+        }
+    }
+    s
 }
 
 /// Indices of a maximal linearly independent set of rows of the psd matrix `sigma`,

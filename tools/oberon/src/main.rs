@@ -32,8 +32,28 @@ enum Command {
     Pub(cmd::publish::PubArgs),
     /// Measure latency, throughput and fan-out against a zenoh baseline.
     Bench(bench::BenchArgs),
+    /// Run the mapper (GPF and AMF side by side) on the bus.
+    Gpf(cmd::gpf::GpfArgs),
+    /// The mapper offline: run over a JSONL event file, import MRCLAM, plot.
+    Map(cmd::map::MapArgs),
     #[command(hide = true)]
     BenchRole(bench::RoleArgs),
+    /// Run the DataLogger: every message to an MCAP file in --log-dir.
+    Logger(cmd::logger::LoggerArgs),
+    /// Log tools: info, cat, export, import, recover.
+    Log(cmd::log::LogArgs),
+    /// Play a log back through the hub as if live.
+    Play(cmd::play::PlayArgs),
+    /// Run a mission: the hub and every process of the mission file.
+    Launch(cmd::launch::LaunchArgs),
+    /// The simulated world and vehicle (the pool trial by default).
+    Sim(cmd::sim::SimArgs),
+    /// Gyro and pressure sensor: HEADING, YAW_RATE, DEPTH.
+    Sampler(cmd::sampler::SamplerArgs),
+    /// The VSI blackboard: latest values, answered by VSI_QUERY.
+    Vsi(cmd::vsi::VsiArgs),
+    /// Yaw and depth PID with the waypoint helm.
+    Pid(cmd::pid::PidArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -44,7 +64,17 @@ fn main() -> std::process::ExitCode {
         Command::Spy(args) => cmd::spy::run(args),
         Command::Pub(args) => cmd::publish::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Gpf(args) => cmd::gpf::run(args),
+        Command::Map(args) => cmd::map::run(args),
         Command::BenchRole(args) => bench::run_role(args),
+        Command::Logger(args) => cmd::logger::run(args),
+        Command::Log(args) => cmd::log::run(args),
+        Command::Play(args) => cmd::play::run(args),
+        Command::Launch(args) => cmd::launch::run(args),
+        Command::Sim(args) => cmd::sim::run(args),
+        Command::Sampler(args) => cmd::sampler::run(args),
+        Command::Vsi(args) => cmd::vsi::run(args),
+        Command::Pid(args) => cmd::pid::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

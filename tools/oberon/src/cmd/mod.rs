@@ -1,10 +1,20 @@
 //! One module per subcommand.
 
 pub mod client_args;
+pub mod gpf;
 pub mod hub;
+pub mod log;
+pub mod logger;
+pub mod map;
+pub mod play;
 pub mod publish;
 pub mod spy;
 pub mod status;
+pub mod launch;
+pub mod pid;
+pub mod sampler;
+pub mod sim;
+pub mod vsi;
 
 use std::path::PathBuf;
 

@@ -1,0 +1,362 @@
+//! The logger process: subscribe to everything with a large queue and
+//! write every frame, as received, to an MCAP file in the log directory.
+//!
+//! Receiving runs on the async task; writing and compressing run on a
+//! thread of their own, so the two share the machine's cores. The file is
+//! flushed (chunk closed and handed to the OS) every `flush_interval`, so
+//! a SIGKILL loses at most that much. A write error (disk full...) is
+//! published in LOGGER_STATUS and ends the process with an error.
+
+use std::collections::BTreeMap;
+use std::future::Future;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use oberon_protocol::payloads::{LoggerStatus, LOGGER_STATUS};
+use oberon_protocol::{now_ns, Comms, CommsEvent, Frame, Options};
+use tokio::sync::mpsc;
+
+use crate::format::{self, compact_time, rfc3339, META_END, META_LOG, META_MISSION};
+use crate::writer::{LogWriter, WriterOptions};
+use crate::LogError;
+
+/// How the logger runs.
+#[derive(Debug, Clone)]
+pub struct LoggerConfig {
+    /// Connection options; the name is usually `logger`.
+    pub opts: Options,
+    pub log_dir: PathBuf,
+    /// The mission file's path and text, stored as metadata.
+    pub mission: Option<(PathBuf, String)>,
+    pub flush_interval: Duration,
+    pub status_interval: Duration,
+    /// Start a new file after this many bytes on disk.
+    pub rotate_bytes: Option<u64>,
+    /// Start a new file after this long.
+    pub rotate_after: Option<Duration>,
+    pub writer: WriterOptions,
+    /// File names are `<prefix>-<UTC start>.mcap`.
+    pub prefix: String,
+}
+
+impl LoggerConfig {
+    pub fn new(opts: Options, log_dir: impl Into<PathBuf>) -> LoggerConfig {
+        LoggerConfig {
+            // The hub keeps up to a million frames / 1 GiB for us.
+            opts: opts.queue(1 << 20, 1 << 30).subscription_capacity(1 << 13),
+            log_dir: log_dir.into(),
+            mission: None,
+            flush_interval: Duration::from_secs(1),
+            status_interval: Duration::from_secs(1),
+            rotate_bytes: None,
+            rotate_after: None,
+            writer: WriterOptions::default(),
+            prefix: "oberon".into(),
+        }
+    }
+}
+
+/// What a run wrote.
+#[derive(Debug, Clone, Default)]
+pub struct LoggerSummary {
+    pub files: Vec<PathBuf>,
+    pub messages: u64,
+    pub bytes: u64,
+    pub drops: u64,
+}
+
+#[derive(Debug, Default)]
+struct Shared {
+    messages: AtomicU64,
+    bytes: AtomicU64,
+    drops: AtomicU64,
+    file: Mutex<String>,
+    files: Mutex<Vec<PathBuf>>,
+    error: Mutex<Option<String>>,
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+enum Cmd {
+    /// A frame, its receive time, and its share of the in-process byte
+    /// budget (released once written).
+    Frame(u64, Frame, tokio::sync::OwnedSemaphorePermit),
+    Flush,
+}
+
+/// Bytes of frames between receiving and writing, at most: the hub queues
+/// the rest for us (up to its 1 GiB), and drops and counts beyond that.
+const BUFFER_BYTES: u32 = 256 << 20;
+
+/// A free file name for a log started at `ns`.
+fn file_name(dir: &Path, prefix: &str, ns: u64) -> PathBuf {
+    let base = format!("{prefix}-{}", compact_time(ns));
+    let mut path = dir.join(format!("{base}.mcap"));
+    let mut n = 2;
+    while path.exists() {
+        path = dir.join(format!("{base}-{n}.mcap"));
+        n += 1;
+    }
+    path
+}
+
+struct FileWriter<'a> {
+    cfg: &'a LoggerConfig,
+    shared: &'a Shared,
+    log: LogWriter<std::io::BufWriter<std::fs::File>>,
+    opened: Instant,
+    last_flush: Instant,
+    dirty: bool,
+    part: u32,
+}
+
+impl<'a> FileWriter<'a> {
+    fn open(
+        cfg: &'a LoggerConfig,
+        shared: &'a Shared,
+        part: u32,
+        previous: Option<&Path>,
+    ) -> Result<Self, LogError> {
+        let start = now_ns();
+        let path = file_name(&cfg.log_dir, &cfg.prefix, start);
+        let mut log = LogWriter::create(&path, &cfg.writer)?;
+        let mut meta = BTreeMap::new();
+        meta.insert(
+            "writer".to_owned(),
+            format!("oberon-logger {}", format::WRITER_VERSION),
+        );
+        meta.insert("mcap".to_owned(), mcap::VERSION.to_owned());
+        meta.insert(
+            "protocol".to_owned(),
+            oberon_protocol::PROTOCOL_VERSION.to_string(),
+        );
+        meta.insert("hub".to_owned(), cfg.opts.hub.clone());
+        meta.insert("process".to_owned(), cfg.opts.name.clone());
+        meta.insert("start".to_owned(), start.to_string());
+        meta.insert("start_utc".to_owned(), rfc3339(start));
+        meta.insert("part".to_owned(), part.to_string());
+        if let Some(p) = previous {
+            meta.insert("previous".to_owned(), p.display().to_string());
+        }
+        log.write_metadata(META_LOG, meta)?;
+        if let Some((mpath, text)) = &cfg.mission {
+            let mut m = BTreeMap::new();
+            m.insert("path".to_owned(), mpath.display().to_string());
+            m.insert("text".to_owned(), text.clone());
+            log.write_metadata(META_MISSION, m)?;
+        }
+        log.flush()?;
+        *lock(&shared.file) = path.display().to_string();
+        lock(&shared.files).push(path.clone());
+        tracing::info!(file = %path.display(), "logging");
+        Ok(FileWriter {
+            cfg,
+            shared,
+            log,
+            opened: Instant::now(),
+            last_flush: Instant::now(),
+            dirty: false,
+            part,
+        })
+    }
+
+    fn write(&mut self, log_time: u64, frame: &Frame) -> Result<(), LogError> {
+        if frame.is_control() {
+            return Ok(());
+        }
+        self.log.write_frame(log_time, frame)?;
+        self.dirty = true;
+        self.shared.messages.fetch_add(1, Ordering::Relaxed);
+        self.shared
+            .bytes
+            .fetch_add(frame.wire_len() as u64, Ordering::Relaxed);
+        if self.last_flush.elapsed() >= self.cfg.flush_interval {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), LogError> {
+        if self.dirty {
+            self.log.flush()?;
+            self.dirty = false;
+        }
+        self.last_flush = Instant::now();
+        Ok(())
+    }
+
+    fn rotation_due(&self) -> bool {
+        self.cfg
+            .rotate_bytes
+            .is_some_and(|b| self.log.file_size() >= b)
+            || self
+                .cfg
+                .rotate_after
+                .is_some_and(|d| self.opened.elapsed() >= d)
+    }
+
+    fn close(mut self) -> Result<PathBuf, LogError> {
+        let stats = self.log.stats().clone();
+        let end = now_ns();
+        let mut meta = BTreeMap::new();
+        meta.insert("messages".to_owned(), stats.messages.to_string());
+        meta.insert("bytes".to_owned(), stats.bytes.to_string());
+        meta.insert(
+            "drops".to_owned(),
+            self.shared.drops.load(Ordering::Relaxed).to_string(),
+        );
+        meta.insert("end".to_owned(), end.to_string());
+        meta.insert("end_utc".to_owned(), rfc3339(end));
+        meta.insert(
+            "seq_gaps".to_owned(),
+            serde_json::to_string(&stats.seq_gaps).unwrap_or_default(),
+        );
+        self.log.write_metadata(META_END, meta)?;
+        let path = self.log.path().to_owned();
+        self.log.close()?;
+        tracing::info!(file = %path.display(), messages = stats.messages, "closed");
+        Ok(path)
+    }
+}
+
+/// The writing thread: frames in, files out, until the channel closes.
+fn write_loop(
+    cfg: &LoggerConfig,
+    shared: &Shared,
+    mut rx: mpsc::Receiver<Cmd>,
+) -> Result<(), LogError> {
+    std::fs::create_dir_all(&cfg.log_dir)
+        .map_err(|e| LogError::io(&cfg.log_dir, "cannot create the directory of", e))?;
+    let mut part = 1;
+    let mut file = FileWriter::open(cfg, shared, part, None)?;
+    while let Some(cmd) = rx.blocking_recv() {
+        match cmd {
+            Cmd::Frame(t, frame, _permit) => file.write(t, &frame)?,
+            Cmd::Flush => file.flush()?,
+        }
+        if file.rotation_due() {
+            let _ = file.part;
+            let closed = file.close()?;
+            part += 1;
+            file = FileWriter::open(cfg, shared, part, Some(&closed))?;
+        }
+    }
+    file.close()?;
+    Ok(())
+}
+
+/// Runs the logger until `shutdown` completes (then closes the file with
+/// its summary) or a write error stops it.
+pub async fn run(
+    cfg: LoggerConfig,
+    shutdown: impl Future<Output = ()>,
+) -> Result<LoggerSummary, LogError> {
+    let process = cfg.opts.name.clone();
+    let bus = |reason: String| LogError::Bus {
+        process: process.clone(),
+        reason,
+    };
+    let comms = Comms::connect(cfg.opts.clone())
+        .await
+        .map_err(|e| bus(e.to_string()))?;
+    let mut sub = comms.subscribe_raw("*");
+    sub.ready().await;
+    let shared = Arc::new(Shared::default());
+    let (tx, rx) = mpsc::channel::<Cmd>(1 << 16);
+    let budget = Arc::new(tokio::sync::Semaphore::new(BUFFER_BYTES as usize));
+    let thread = {
+        let (cfg, shared) = (cfg.clone(), shared.clone());
+        std::thread::Builder::new()
+            .name("logger-writer".into())
+            .spawn(move || {
+                let r = write_loop(&cfg, &shared, rx);
+                if let Err(e) = &r {
+                    *lock(&shared.error) = Some(e.to_string());
+                }
+                r
+            })
+            .map_err(|e| bus(format!("cannot start the writer thread: {e}")))?
+    };
+    let mut events = comms.events();
+    let mut tick = tokio::time::interval(cfg.status_interval.min(cfg.flush_interval));
+    let mut last_status = Instant::now();
+    tokio::pin!(shutdown);
+    let status = |error: String| LoggerStatus {
+        file: lock(&shared.file).clone(),
+        messages: shared.messages.load(Ordering::Relaxed),
+        bytes: shared.bytes.load(Ordering::Relaxed),
+        drops: shared.drops.load(Ordering::Relaxed),
+        error,
+    };
+    let mut failed = false;
+    loop {
+        tokio::select! {
+            biased;
+            _ = &mut shutdown => break,
+            item = sub.recv() => match item {
+                Some(Ok(msg)) => {
+                    let t = now_ns();
+                    let share = (msg.frame.wire_len() as u32).clamp(1, BUFFER_BYTES);
+                    let Ok(permit) = budget.clone().acquire_many_owned(share).await else {
+                        failed = true;
+                        break;
+                    };
+                    if tx.send(Cmd::Frame(t, msg.frame, permit)).await.is_err() {
+                        failed = true;
+                        break;
+                    }
+                }
+                Some(Err(e)) => tracing::warn!("{e}"),
+                None => break,
+            },
+            ev = events.recv() => {
+                if let Ok(CommsEvent::Dropped { .. }) = ev {
+                    shared.drops.store(comms.dropped(), Ordering::Relaxed);
+                }
+            }
+            _ = tick.tick() => {
+                shared.drops.store(comms.dropped(), Ordering::Relaxed);
+                if lock(&shared.error).is_some() || tx.send(Cmd::Flush).await.is_err() {
+                    failed = true;
+                    break;
+                }
+                if last_status.elapsed() >= cfg.status_interval {
+                    last_status = Instant::now();
+                    let _ = comms.publish(&LOGGER_STATUS, &status(String::new())).await;
+                }
+            }
+        }
+    }
+    drop(sub);
+    drop(tx);
+    let joined = tokio::task::spawn_blocking(move || thread.join()).await;
+    let result = match joined {
+        Ok(Ok(r)) => r,
+        _ => Err(bus("the writer thread panicked".into())),
+    };
+    let summary = LoggerSummary {
+        files: lock(&shared.files).clone(),
+        messages: shared.messages.load(Ordering::Relaxed),
+        bytes: shared.bytes.load(Ordering::Relaxed),
+        drops: shared.drops.load(Ordering::Relaxed),
+    };
+    match result {
+        Ok(()) if !failed => {
+            let _ = comms.publish(&LOGGER_STATUS, &status(String::new())).await;
+            comms.close().await;
+            Ok(summary)
+        }
+        Ok(()) => Err(bus("the writer stopped".into())),
+        Err(e) => {
+            let reason = e.to_string();
+            tracing::error!("{reason}");
+            let _ = comms.publish(&LOGGER_STATUS, &status(reason)).await;
+            comms.close().await;
+            Err(e)
+        }
+    }
+}

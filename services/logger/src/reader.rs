@@ -1,0 +1,439 @@
+//! Reads a log record by record, surviving damage: a file cut short by a
+//! crash yields every complete chunk; a chunk that fails its length, its
+//! decompression or its CRC is reported and skipped, and reading resumes
+//! at the next record that looks like a chunk. Nothing in the file can
+//! make it panic or allocate more than the file holds.
+
+use std::collections::{BTreeMap, VecDeque};
+use std::io::{Read, Seek, SeekFrom};
+
+use bytes::Bytes;
+use mcap::records::Record;
+use oberon_protocol::Frame;
+
+use crate::LogError;
+
+/// Largest frame the reader accepts (the hub's limit is configurable; a
+/// logged frame can never exceed what MCAP's u64 lengths and a chunk hold).
+pub const MAX_FRAME: usize = 1 << 30;
+/// A chunk claiming to decompress to more than this is taken as damaged.
+const MAX_CHUNK: u64 = 1 << 30;
+const MAGIC: &[u8] = mcap::MAGIC;
+const OP_CHUNK: u8 = 0x06;
+const OP_METADATA: u8 = 0x0C;
+const OP_DATA_END: u8 = 0x0F;
+const OP_FOOTER: u8 = 0x02;
+
+/// One logged message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogRecord {
+    /// Receive time at the logger, ns since the epoch.
+    pub log_time: u64,
+    /// The header stamp.
+    pub publish_time: u64,
+    /// The frame exactly as received.
+    pub frame: Frame,
+}
+
+/// Something wrong in the file that the reader stepped over.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Problem {
+    /// Byte offset in the file.
+    pub offset: u64,
+    pub what: String,
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "at byte {}: {}", self.offset, self.what)
+    }
+}
+
+/// What the reader has found about the file besides messages.
+#[derive(Debug, Clone, Default)]
+pub struct ReadState {
+    /// Metadata records in file order.
+    pub metadata: Vec<(String, BTreeMap<String, String>)>,
+    /// True once the DataEnd record (written on a clean close) was read.
+    pub clean_end: bool,
+    /// Messages whose frame is damaged, skipped.
+    pub bad_messages: u64,
+    /// Chunks skipped as damaged.
+    pub bad_chunks: u64,
+    /// Bytes of the file skipped as damaged or incomplete.
+    pub skipped_bytes: u64,
+}
+
+/// Iterates the messages of a log; `Err` items report damage and the
+/// iteration goes on after them.
+pub struct LogReader<R: Read + Seek> {
+    src: R,
+    len: u64,
+    pos: u64,
+    pending: VecDeque<Result<LogRecord, Problem>>,
+    done: bool,
+    body: Vec<u8>,
+    state: ReadState,
+}
+
+impl<R: Read + Seek> std::fmt::Debug for LogReader<R> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LogReader")
+            .field("len", &self.len)
+            .field("pos", &self.pos)
+            .field("state", &self.state)
+            .finish_non_exhaustive()
+    }
+}
+
+impl LogReader<std::io::BufReader<std::fs::File>> {
+    /// Opens a log file; fails only when it is not an MCAP file at all.
+    pub fn open(path: &std::path::Path) -> Result<Self, LogError> {
+        let file = std::fs::File::open(path).map_err(|e| LogError::io(path, "cannot open", e))?;
+        LogReader::new(std::io::BufReader::with_capacity(1 << 20, file))
+            .map_err(|e| e.in_file(path))
+    }
+}
+
+impl<'a> LogReader<std::io::Cursor<&'a [u8]>> {
+    pub fn from_bytes(bytes: &'a [u8]) -> Result<Self, LogError> {
+        LogReader::new(std::io::Cursor::new(bytes))
+    }
+}
+
+impl<R: Read + Seek> LogReader<R> {
+    pub fn new(mut src: R) -> Result<Self, LogError> {
+        let io = |e: std::io::Error| LogError::NotLog {
+            path: String::new(),
+            reason: e.to_string(),
+        };
+        let len = src.seek(SeekFrom::End(0)).map_err(io)?;
+        src.seek(SeekFrom::Start(0)).map_err(io)?;
+        let mut magic = [0u8; 8];
+        if len < 8 || src.read_exact(&mut magic).is_err() || magic != MAGIC {
+            return Err(LogError::NotLog {
+                path: String::new(),
+                reason: "it does not start with the MCAP magic".into(),
+            });
+        }
+        Ok(LogReader {
+            src,
+            len,
+            pos: 8,
+            pending: VecDeque::new(),
+            done: false,
+            body: Vec::new(),
+            state: ReadState::default(),
+        })
+    }
+
+    pub fn state(&self) -> &ReadState {
+        &self.state
+    }
+
+    /// File length in bytes.
+    pub fn len(&self) -> u64 {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len <= 8
+    }
+
+    /// Offset of the next record, for progress.
+    pub fn position(&self) -> u64 {
+        self.pos
+    }
+
+    /// Continues at `offset` (a chunk start from the index).
+    pub fn seek_to(&mut self, offset: u64) {
+        if offset >= 8 && offset <= self.len {
+            self.pos = offset;
+            self.pending.clear();
+        }
+    }
+
+    fn problem(&mut self, offset: u64, what: String) {
+        self.pending.push_back(Err(Problem { offset, what }));
+    }
+
+    fn read_exact_at(&mut self, offset: u64, n: usize) -> std::io::Result<()> {
+        self.body.clear();
+        self.body.resize(n, 0);
+        self.src.seek(SeekFrom::Start(offset))?;
+        self.src.read_exact(&mut self.body)
+    }
+
+    /// Reads the op and length at `offset`, if nine bytes are there.
+    fn record_prefix(&mut self, offset: u64) -> Option<(u8, u64)> {
+        if self.len.saturating_sub(offset) < 9 {
+            return None;
+        }
+        self.read_exact_at(offset, 9).ok()?;
+        let op = self.body[0];
+        let mut l = [0u8; 8];
+        l.copy_from_slice(&self.body[1..9]);
+        Some((op, u64::from_le_bytes(l)))
+    }
+
+    /// Reads the next record into `pending`; false when there is none.
+    fn step(&mut self) -> bool {
+        if self.done {
+            return false;
+        }
+        let start = self.pos;
+        let remaining = self.len - start;
+        if remaining == 0 {
+            // A record boundary but no DataEnd: the writer never closed it
+            // (a crash or a kill after a flush). Everything was read.
+            self.done = true;
+            self.problem(
+                start,
+                "the log ends without its summary: it was not closed (crash or kill); every complete chunk was read".into(),
+            );
+            return true;
+        }
+        let Some((op, len)) = self.record_prefix(start) else {
+            if !self.at_end_magic(start) {
+                self.state.skipped_bytes += remaining;
+                self.problem(
+                    start,
+                    format!("the file ends inside a record ({remaining} bytes left over: cut short, e.g. by a crash)"),
+                );
+            }
+            self.done = true;
+            return true;
+        };
+        if len > remaining - 9 {
+            if self.at_end_magic(start) {
+                self.done = true;
+                return false;
+            }
+            self.problem(
+                start,
+                format!(
+                    "record 0x{op:02x} claims {len} bytes but only {} remain (cut short, or a damaged length)",
+                    remaining - 9
+                ),
+            );
+            self.resync(start + 1);
+            return true;
+        }
+        let next = start + 9 + len;
+        match op {
+            OP_CHUNK | OP_METADATA => {
+                if let Err(e) = self.read_exact_at(start + 9, len as usize) {
+                    self.problem(start, format!("cannot read a record: {e}"));
+                    self.done = true;
+                    return true;
+                }
+                if op == OP_CHUNK {
+                    self.chunk(start, len);
+                } else {
+                    self.metadata(start);
+                }
+                self.pos = next;
+            }
+            OP_DATA_END => {
+                // The summary follows: the index, not messages.
+                self.state.clean_end = true;
+                self.done = true;
+            }
+            OP_FOOTER => self.done = true,
+            // Header, message indexes and anything unknown: skip by length.
+            0x01 | 0x07 | 0x03..=0x05 | 0x08..=0x0B | 0x0D | 0x0E | 0x80..=0xFF => self.pos = next,
+            _ => {
+                self.problem(start, format!("unknown record opcode 0x{op:02x}"));
+                self.resync(start + 1);
+            }
+        }
+        true
+    }
+
+    fn at_end_magic(&mut self, offset: u64) -> bool {
+        self.len - offset == 8 && self.read_exact_at(offset, 8).is_ok() && self.body == MAGIC
+    }
+
+    fn metadata(&mut self, start: u64) {
+        match mcap::parse_record(OP_METADATA, &self.body) {
+            Ok(Record::Metadata(m)) => self.state.metadata.push((m.name, m.metadata)),
+            Ok(_) => {}
+            Err(e) => self.problem(start, format!("damaged metadata record: {e}")),
+        }
+    }
+
+    fn chunk(&mut self, start: u64, len: u64) {
+        let body = std::mem::take(&mut self.body);
+        let result = decode_chunk(&body);
+        self.body = body;
+        match result {
+            Ok((records, bad)) => {
+                for (offset_in_chunk, reason) in bad {
+                    self.state.bad_messages += 1;
+                    self.problem(
+                        start,
+                        format!("message {offset_in_chunk} of the chunk skipped: {reason}"),
+                    );
+                }
+                self.pending.extend(records.into_iter().map(Ok));
+            }
+            Err(reason) => {
+                self.state.bad_chunks += 1;
+                self.state.skipped_bytes += 9 + len;
+                self.problem(start, format!("chunk of {len} bytes skipped: {reason}"));
+            }
+        }
+    }
+
+    /// Looks for the next plausible chunk (or DataEnd) after damage.
+    fn resync(&mut self, from: u64) {
+        let mut offset = from;
+        let mut window = vec![0u8; 64 * 1024];
+        while offset + 9 <= self.len {
+            let n = ((self.len - offset) as usize).min(window.len());
+            if self.src.seek(SeekFrom::Start(offset)).is_err()
+                || self.src.read_exact(&mut window[..n]).is_err()
+            {
+                break;
+            }
+            for (i, &b) in window[..n].iter().enumerate() {
+                let at = offset + i as u64;
+                if (b == OP_CHUNK || b == OP_DATA_END) && self.plausible(at) {
+                    self.state.skipped_bytes += at - from + 1;
+                    self.pos = at;
+                    return;
+                }
+            }
+            offset += n as u64;
+        }
+        self.state.skipped_bytes += self.len.saturating_sub(from - 1);
+        self.done = true;
+    }
+
+    fn plausible(&mut self, at: u64) -> bool {
+        let Some((op, len)) = self.record_prefix(at) else {
+            return false;
+        };
+        if len > self.len - at - 9 {
+            return false;
+        }
+        if op == OP_DATA_END {
+            return len == 4;
+        }
+        // A chunk header: 4 u64 + u32 + string, then the compressed size.
+        let head = (len as usize).min(256);
+        if self.read_exact_at(at + 9, head).is_err() || head < 40 {
+            return false;
+        }
+        let b = &self.body;
+        let u64_at = |i: usize| {
+            let mut x = [0u8; 8];
+            x.copy_from_slice(&b[i..i + 8]);
+            u64::from_le_bytes(x)
+        };
+        let (t0, t1, usize_) = (u64_at(0), u64_at(8), u64_at(16));
+        let clen = u32::from_le_bytes([b[28], b[29], b[30], b[31]]) as usize;
+        if t0 > t1 || usize_ > MAX_CHUNK || clen > 8 || 32 + clen + 8 > head {
+            return false;
+        }
+        let comp = &b[32..32 + clen];
+        if !matches!(comp, b"" | b"zstd" | b"lz4") {
+            return false;
+        }
+        let csize = u64_at(32 + clen);
+        csize == len - (32 + clen as u64 + 8)
+    }
+}
+
+/// Decompresses one chunk body and cuts out its messages. A chunk that
+/// fails as a whole (length, decompression, CRC) is `Err`; single damaged
+/// frames come back in the second list with their index.
+///
+/// The CRC is checked before any message is taken (a chunk that fails it
+/// yields nothing: its frames cannot be trusted), and every length inside
+/// is capped, so a damaged length cannot make it allocate without bound.
+/// A chunk's good records, and (index, reason) of each damaged message.
+type ChunkContents = (Vec<LogRecord>, Vec<(usize, String)>);
+
+fn decode_chunk(body: &[u8]) -> Result<ChunkContents, String> {
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    let Record::Chunk { header, .. } =
+        mcap::parse_record(OP_CHUNK, body).map_err(|e| e.to_string())?
+    else {
+        return Err("not a chunk".into());
+    };
+    // Our chunks hold about the chunk size plus one frame (at most the
+    // hub's 16 MiB): allow generously more, never unbounded.
+    let limit = (body.len() as u64)
+        .saturating_mul(64)
+        .clamp(64 << 20, MAX_CHUNK);
+    if header.uncompressed_size > limit {
+        return Err(format!(
+            "it claims {} bytes uncompressed from {}",
+            header.uncompressed_size,
+            body.len()
+        ));
+    }
+    let opts = LinearReaderOptions::default()
+        .with_skip_start_magic(true)
+        .with_skip_end_magic(true)
+        .with_prevalidate_chunk_crcs(true)
+        .with_record_length_limit(limit as usize);
+    let mut reader = LinearReader::new_with_options(opts);
+    let prefix = {
+        let mut p = vec![OP_CHUNK];
+        p.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        p
+    };
+    let mut parts: [&[u8]; 2] = [&prefix, body];
+    let mut records = Vec::new();
+    let mut bad = Vec::new();
+    let mut i = 0;
+    while let Some(event) = reader.next_event() {
+        match event.map_err(|e| e.to_string())? {
+            LinearReadEvent::ReadRequest(need) => {
+                let part = if parts[0].is_empty() { 1 } else { 0 };
+                let n = need.min(parts[part].len());
+                reader.insert(n).copy_from_slice(&parts[part][..n]);
+                reader.notify_read(n);
+                parts[part] = &parts[part][n..];
+            }
+            LinearReadEvent::Record { data, opcode } => {
+                let Record::Message { header, data } =
+                    mcap::parse_record(opcode, data).map_err(|e| e.to_string())?
+                else {
+                    continue;
+                };
+                i += 1;
+                match Frame::from_wire(Bytes::copy_from_slice(&data), MAX_FRAME) {
+                    Ok(frame) => match frame.header().map(|h| h.validate()) {
+                        Ok(Ok(())) => records.push(LogRecord {
+                            log_time: header.log_time,
+                            publish_time: header.publish_time,
+                            frame,
+                        }),
+                        Ok(Err(e)) => bad.push((i, e.to_string())),
+                        Err(e) => bad.push((i, e.to_string())),
+                    },
+                    Err(e) => bad.push((i, e.to_string())),
+                }
+            }
+        }
+    }
+    Ok((records, bad))
+}
+
+impl<R: Read + Seek> Iterator for LogReader<R> {
+    type Item = Result<LogRecord, Problem>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            if let Some(item) = self.pending.pop_front() {
+                return Some(item);
+            }
+            if !self.step() {
+                return None;
+            }
+        }
+    }
+}

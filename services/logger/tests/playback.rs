@@ -1,0 +1,294 @@
+//! The playback engine on a fake clock: spacing, rate, start, duration,
+//! loop, pause, stamps and filters, exactly and instantly.
+
+mod support;
+
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
+use std::sync::{Arc, Mutex};
+
+use oberon_logger::playback::{play, Clock, Controls, PlayOptions, Progress, Sink};
+use oberon_logger::{LogReader, LogRecord, Problem, Selection};
+use oberon_protocol::Frame;
+use support::{frame, log_bytes};
+use tokio::sync::watch;
+
+/// Virtual time: sleeping jumps the clock forward.
+#[derive(Debug, Clone, Default)]
+struct FakeClock {
+    now: Rc<Cell<u64>>,
+}
+
+impl Clock for FakeClock {
+    fn now(&self) -> u64 {
+        self.now.get()
+    }
+    async fn sleep_until(&self, t: u64) {
+        if t > self.now.get() {
+            self.now.set(t);
+        }
+    }
+    fn wall_ns(&self) -> u64 {
+        7_000_000_000 + self.now.get()
+    }
+}
+
+/// (clock time, source, seq, stamp) of a frame sent.
+type Sent = (u64, String, u64, Option<u64>);
+
+/// Records every frame sent.
+struct Recorder {
+    clock: FakeClock,
+    sent: Rc<RefCell<Vec<Sent>>>,
+}
+
+impl Sink for Recorder {
+    async fn send(&mut self, frame: &Frame, stamp: Option<u64>) -> Result<(), String> {
+        let h = frame.header().map_err(|e| e.to_string())?;
+        self.sent
+            .borrow_mut()
+            .push((self.clock.now(), h.source.to_owned(), h.seq, stamp));
+        Ok(())
+    }
+}
+
+/// Log times 0, 10, 30, 60, 100 ... ms (growing gaps) from two sources,
+/// plus hub frames that must never be replayed.
+fn sample() -> (Vec<u8>, u64, u64) {
+    let mut frames = Vec::new();
+    let mut t = 1_000_000_000u64;
+    for i in 0..20u64 {
+        let src = if i % 2 == 0 { "sampler" } else { "sonar" };
+        frames.push((t, frame("HEADING", src, i, 111, i as f64)));
+        frames.push((t + 1, frame("HUB_STATUS", "commhub", i, 1, 0.0)));
+        t += 10_000_000 * (i + 1);
+    }
+    let end = frames.last().map(|f| f.0).unwrap_or(0);
+    (log_bytes(&frames, 600), 1_000_000_000, end)
+}
+
+async fn run(opts: PlayOptions, paused: watch::Receiver<bool>) -> (Vec<Sent>, Progress) {
+    let clock = FakeClock::default();
+    clock.now.set(5_000);
+    run_on(clock, opts, paused).await
+}
+
+async fn run_on(
+    clock: FakeClock,
+    opts: PlayOptions,
+    paused: watch::Receiver<bool>,
+) -> (Vec<Sent>, Progress) {
+    let (bytes, start, end) = sample();
+    let sent = Rc::new(RefCell::new(Vec::new()));
+    let mut sink = Recorder {
+        clock: clock.clone(),
+        sent: sent.clone(),
+    };
+    let open = || -> Result<std::vec::IntoIter<Result<LogRecord, Problem>>, String> {
+        let r: Vec<_> = LogReader::from_bytes(&bytes)
+            .map_err(|e| e.to_string())?
+            .collect();
+        Ok(r.into_iter())
+    };
+    let progress = Arc::new(Mutex::new(Progress::default()));
+    let p = play(
+        &clock,
+        &mut sink,
+        &opts,
+        (start, end),
+        open,
+        Controls { paused, progress },
+        |p| panic!("{p}"),
+    )
+    .await
+    .expect("plays");
+    let out = sent.borrow().clone();
+    (out, p)
+}
+
+fn unpaused() -> watch::Receiver<bool> {
+    watch::channel(false).1
+}
+
+fn gaps(sent: &[Sent]) -> Vec<u64> {
+    sent.windows(2).map(|w| w[1].0 - w[0].0).collect()
+}
+
+/// The recorded gaps of the sample: 10, 20, 30 ... ms.
+fn recorded(n: usize) -> Vec<u64> {
+    (1..=n as u64).map(|i| 10_000_000 * i).collect()
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn original_spacing_at_1x_and_scaled_by_rate() {
+    let (sent, p) = run(PlayOptions::default(), unpaused()).await;
+    assert_eq!(sent.len(), 20, "hub frames are never replayed");
+    assert!(sent.iter().all(|s| s.1 != "commhub"));
+    assert_eq!(
+        gaps(&sent),
+        recorded(19),
+        "spacing at 1x is the recorded spacing"
+    );
+    assert_eq!(sent[0].0, 5_000, "the first frame goes at once");
+    assert!(p.finished && p.sent == 20 && p.passes == 1);
+
+    let (sent, _) = run(
+        PlayOptions {
+            rate: 2.0,
+            ..PlayOptions::default()
+        },
+        unpaused(),
+    )
+    .await;
+    let half: Vec<u64> = recorded(19).iter().map(|g| g / 2).collect();
+    assert_eq!(gaps(&sent), half);
+
+    let (sent, _) = run(
+        PlayOptions {
+            rate: 0.0,
+            ..PlayOptions::default()
+        },
+        unpaused(),
+    )
+    .await;
+    assert_eq!(sent.len(), 20);
+    assert!(gaps(&sent).iter().all(|g| *g == 0), "rate 0 never waits");
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn restamps_to_now_unless_original_stamps() {
+    let (sent, _) = run(PlayOptions::default(), unpaused()).await;
+    assert!(
+        sent.iter().all(|s| s.3 == Some(7_000_000_000 + s.0)),
+        "stamped with the wall clock at send"
+    );
+    let (sent, _) = run(
+        PlayOptions {
+            restamp: false,
+            ..PlayOptions::default()
+        },
+        unpaused(),
+    )
+    .await;
+    assert!(
+        sent.iter().all(|s| s.3.is_none()),
+        "original stamps: the frame goes unchanged"
+    );
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn start_duration_and_loop() {
+    // Log offsets of frame i: 10 ms * i(i+1)/2. --start 0.5 s begins at
+    // frame 10 (0.55 s); --duration 1.0 ends at 1.5 s, after frame 16 (1.36 s).
+    let opts = PlayOptions {
+        start_s: 0.5,
+        duration_s: Some(1.0),
+        ..PlayOptions::default()
+    };
+    let (sent, p) = run(opts, unpaused()).await;
+    let seqs: Vec<u64> = sent.iter().map(|s| s.2).collect();
+    assert_eq!(seqs, (10..=16).collect::<Vec<_>>());
+    assert_eq!(gaps(&sent), recorded(16)[10..].to_vec());
+    assert!((p.duration_s - 1.5).abs() < 1e-9);
+
+    let opts = PlayOptions {
+        looping: true,
+        rate: 0.0,
+        start_s: 1.8,
+        ..PlayOptions::default()
+    };
+    // Looping forever: stop after a few passes by counting in a sink that fails.
+    let (bytes, start, end) = sample();
+    let clock = FakeClock::default();
+    let mut n = 0;
+    struct Stop<'a>(&'a mut u32);
+    impl Sink for Stop<'_> {
+        async fn send(&mut self, _: &Frame, _: Option<u64>) -> Result<(), String> {
+            *self.0 += 1;
+            if *self.0 == 9 {
+                Err("enough".into())
+            } else {
+                Ok(())
+            }
+        }
+    }
+    let open = || -> Result<std::vec::IntoIter<Result<LogRecord, Problem>>, String> {
+        Ok(LogReader::from_bytes(&bytes)
+            .map_err(|e| e.to_string())?
+            .collect::<Vec<_>>()
+            .into_iter())
+    };
+    let progress = Arc::new(Mutex::new(Progress::default()));
+    let r = play(
+        &clock,
+        &mut Stop(&mut n),
+        &opts,
+        (start, end),
+        open,
+        Controls {
+            paused: unpaused(),
+            progress: progress.clone(),
+        },
+        |_| {},
+    )
+    .await;
+    assert_eq!(r, Err("enough".into()));
+    // From 1.8 s the log holds only frame 19 (1.9 s; 18 is at 1.71 s):
+    // one frame per pass, so 8 whole passes before the 9th send fails.
+    let p = progress.lock().expect("progress").clone();
+    assert_eq!(p.passes, 8, "the loop restarts at --start each pass");
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn filters_select_by_name_and_source() {
+    let sel = Selection::new(vec![], vec![], vec!["son*".into()]).expect("globs");
+    let (sent, _) = run(
+        PlayOptions {
+            selection: sel,
+            ..PlayOptions::default()
+        },
+        unpaused(),
+    )
+    .await;
+    assert_eq!(sent.len(), 10);
+    assert!(sent.iter().all(|s| s.1 == "sonar"));
+    let sel = Selection::new(vec![], vec!["HEAD*".into()], vec![]).expect("globs");
+    let (sent, _) = run(
+        PlayOptions {
+            selection: sel,
+            ..PlayOptions::default()
+        },
+        unpaused(),
+    )
+    .await;
+    assert!(sent.is_empty());
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn a_pause_shifts_the_schedule_and_keeps_the_spacing() {
+    let (tx, rx) = watch::channel(true);
+    let local = tokio::task::LocalSet::new();
+    let (sent, _) = local
+        .run_until(async move {
+            let clock = FakeClock::default();
+            let c = clock.clone();
+            // While paused, 5 s pass; then play resumes.
+            let clock_jump = tokio::task::spawn_local(async move {
+                tokio::task::yield_now().await;
+                c.now.set(c.now.get() + 5_000_000_000);
+                tx.send(false).expect("unpause");
+                tx
+            });
+            let r = run_on(clock, PlayOptions::default(), rx).await;
+            let _tx = clock_jump.await;
+            r
+        })
+        .await;
+    assert_eq!(sent.len(), 20);
+    assert_eq!(sent[0].0, 5_000_000_000, "nothing is sent while paused");
+    assert_eq!(
+        gaps(&sent),
+        recorded(19),
+        "spacing after a pause is unchanged"
+    );
+}

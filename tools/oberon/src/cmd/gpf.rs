@@ -1,0 +1,204 @@
+//! `oberon gpf`: the mapper process (GPF and AMF side by side) on the bus.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use oberon_gpf::offline::{OfflineConfig, SeedPolicy};
+use oberon_gpf::process::{run as run_process, ProcessConfig};
+use oberon_gpf::{LabelPolicy, LoopRule, SchedulePolicy};
+use serde::Deserialize;
+
+use super::client_args::ClientArgs;
+
+/// How the sensor's landmark labels are used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Labels {
+    /// Use the label as the landmark's identity.
+    Trust,
+    /// Associate by NIS gating as if there were no labels.
+    Ignore,
+}
+
+impl From<Labels> for LabelPolicy {
+    fn from(l: Labels) -> Self {
+        match l {
+            Labels::Trust => LabelPolicy::Trust,
+            Labels::Ignore => LabelPolicy::Ignore,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct GpfArgs {
+    #[command(flatten)]
+    pub client: ClientArgs,
+    /// Process name on the bus.
+    #[arg(long, default_value = "gpf")]
+    pub name: String,
+    /// Landmark labels: trust them (the default), or ignore them and associate by NIS
+    /// gating. Overrides the mission's `labels`.
+    #[arg(long, value_enum)]
+    pub labels: Option<Labels>,
+    /// Mission file (TOML; default: the embedded pool trial). Its optional `[gpf]`
+    /// table sets the labels, the seed, the loop rule, the projection schedule and the
+    /// vehicle's start (else the start is `[pid.helm].start`); other tables are ignored.
+    #[arg(long, env = "OBERON_MISSION")]
+    pub mission: Option<PathBuf>,
+}
+
+/// The `[gpf]` table of a mission file. Every key is optional.
+#[derive(Debug, Default, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionGpf {
+    /// "trust" or "ignore" (the command line wins when given explicitly).
+    pub labels: Option<String>,
+    /// "cycle_basis" or "triangles".
+    pub loop_rule: Option<String>,
+    /// Project after this many ACRM observations.
+    pub project_every: Option<u64>,
+    /// Or project every this many seconds.
+    pub project_seconds: Option<f64>,
+    /// The seed landmark with its known position and variance per axis [m^2].
+    pub seed: Option<MissionSeed>,
+    /// The vehicle's start `[x, y]` [m] (the AMF's initial estimate).
+    pub start: Option<[f64; 2]>,
+    /// The start's standard deviation per axis [m].
+    pub start_sigma: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionSeed {
+    pub landmark: u32,
+    pub x: f64,
+    pub y: f64,
+    pub var: f64,
+}
+
+#[derive(Debug, Default, Deserialize)]
+struct MissionFile {
+    #[serde(default)]
+    gpf: Option<MissionGpf>,
+    #[serde(default)]
+    pid: Option<MissionPid>,
+}
+
+/// Only `[pid.helm].start`, the dead-reckoning origin the mission states.
+#[derive(Debug, Default, Deserialize)]
+struct MissionPid {
+    #[serde(default)]
+    helm: Option<MissionHelm>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+struct MissionHelm {
+    #[serde(default)]
+    start: Option<[f64; 2]>,
+}
+
+/// Parses the `[gpf]` table of a mission's text (absent: defaults); the start falls
+/// back to `[pid.helm].start`. `origin` names the file in errors.
+pub fn parse_mission(text: &str, origin: &str) -> anyhow::Result<MissionGpf> {
+    let m: MissionFile =
+        toml::from_str(text).with_context(|| format!("gpf: bad mission file {origin}"))?;
+    let mut g = m.gpf.unwrap_or_default();
+    if g.start.is_none() {
+        g.start = m.pid.and_then(|p| p.helm).and_then(|h| h.start);
+    }
+    Ok(g)
+}
+
+/// Reads the `[gpf]` table of `path`.
+pub fn read_mission(path: &Path) -> anyhow::Result<MissionGpf> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("gpf: cannot read mission file {}", path.display()))?;
+    parse_mission(&text, &path.display().to_string())
+}
+
+/// Applies a mission's `[gpf]` table to `cfg`.
+pub fn apply_mission(cfg: &mut OfflineConfig, m: &MissionGpf, file: &Path) -> anyhow::Result<()> {
+    let bad = |key: &str, what: &str| anyhow::anyhow!("{}: [gpf] {key}: {what}", file.display());
+    if let Some(l) = &m.labels {
+        cfg.association.labels = match l.as_str() {
+            "trust" => LabelPolicy::Trust,
+            "ignore" => LabelPolicy::Ignore,
+            _ => return Err(bad("labels", "must be \"trust\" or \"ignore\"")),
+        };
+    }
+    if let Some(r) = &m.loop_rule {
+        cfg.gpf.loop_rule = match r.as_str() {
+            "cycle_basis" => LoopRule::CycleBasis,
+            "triangles" => LoopRule::Triangles,
+            _ => return Err(bad("loop_rule", "must be \"cycle_basis\" or \"triangles\"")),
+        };
+    }
+    match (m.project_every, m.project_seconds) {
+        (Some(_), Some(_)) => {
+            return Err(bad(
+                "project_every",
+                "give project_every or project_seconds, not both",
+            ))
+        }
+        (Some(0), None) => return Err(bad("project_every", "must be at least 1")),
+        (Some(n), None) => cfg.gpf.schedule = SchedulePolicy::EveryObservations { n },
+        (None, Some(s)) if s > 0.0 && s.is_finite() => {
+            cfg.gpf.schedule = SchedulePolicy::EverySeconds { seconds: s }
+        }
+        (None, Some(_)) => return Err(bad("project_seconds", "must be > 0")),
+        (None, None) => {}
+    }
+    if let Some(s) = &m.seed {
+        if !(s.x.is_finite() && s.y.is_finite() && s.var.is_finite() && s.var >= 0.0) {
+            return Err(bad("seed", "x, y must be finite and var >= 0"));
+        }
+        cfg.seed = SeedPolicy::Fixed {
+            landmark: s.landmark,
+            x: s.x,
+            y: s.y,
+            var: s.var,
+        };
+    }
+    if let Some([x, y]) = m.start {
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(bad("start", "must be finite"));
+        }
+        cfg.amf.x0 = [x, y];
+    }
+    if let Some(s) = m.start_sigma {
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(bad("start_sigma", "must be > 0"));
+        }
+        cfg.amf.sigma0_xy = s;
+    }
+    Ok(())
+}
+
+pub fn run(args: GpfArgs) -> anyhow::Result<()> {
+    let _log = crate::logging::init(&args.name);
+    let opts = args.client.options(&args.name)?;
+    let mut cfg = ProcessConfig::new(opts);
+    match &args.mission {
+        Some(path) => {
+            let m = read_mission(path)?;
+            apply_mission(&mut cfg.mapper, &m, path)?;
+        }
+        None => {
+            let origin = "missions/pool-trial.toml (embedded)";
+            let m = parse_mission(super::launch::mission::POOL_TRIAL, origin)?;
+            apply_mission(&mut cfg.mapper, &m, Path::new(origin))?;
+        }
+    }
+    if let Some(l) = args.labels {
+        cfg.mapper.association.labels = l.into();
+    }
+    let summary = crate::runtime::block_on(run_process(cfg, crate::runtime::shutdown_signal()))??;
+    tracing::info!(
+        "gpf: {} observations, {} projections, {} messages published, {} skipped",
+        summary.observations,
+        summary.projections,
+        summary.published,
+        summary.rejected
+    );
+    Ok(())
+}

@@ -1,0 +1,197 @@
+//! `oberon log info|cat|export|import|recover`: the log tools.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use clap::{Args, Subcommand, ValueEnum};
+use oberon_logger::{export, import, info, recover, Problem, Selection};
+
+#[derive(Debug, Args)]
+pub struct LogArgs {
+    #[command(subcommand)]
+    pub command: LogCommand,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct Filters {
+    /// Only message names matching this glob (repeatable).
+    #[arg(long)]
+    pub only: Vec<String>,
+    /// Leave out message names matching this glob (repeatable).
+    #[arg(long)]
+    pub exclude: Vec<String>,
+    /// Only sources matching this glob (repeatable).
+    #[arg(long)]
+    pub from: Vec<String>,
+}
+
+impl Filters {
+    pub fn selection(&self) -> anyhow::Result<Selection> {
+        Ok(Selection::new(
+            self.only.clone(),
+            self.exclude.clone(),
+            self.from.clone(),
+        )?)
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    /// One JSON object per line: t, name, source, dest, seq, stamp, schema, payload.
+    Jsonl,
+    /// MCAP with JSON messages and JSON Schema schemas (Foxglove, mcap Python).
+    McapJson,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum LogCommand {
+    /// Start, end, counts and rates per name and source, sizes, drops, metadata.
+    Info {
+        file: PathBuf,
+        #[arg(long)]
+        json: bool,
+        /// Read every chunk even when the file has its index.
+        #[arg(long)]
+        scan: bool,
+    },
+    /// One decoded line per message.
+    Cat {
+        file: PathBuf,
+        #[command(flatten)]
+        filters: Filters,
+    },
+    /// Write the log as JSON Lines or as MCAP with JSON messages.
+    Export {
+        file: PathBuf,
+        #[arg(long, value_enum, default_value = "jsonl")]
+        format: Format,
+        /// Output file (JSON Lines go to stdout without it).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[command(flatten)]
+        filters: Filters,
+    },
+    /// Build a log from JSON Lines written by `export` (exact round trip).
+    Import { input: PathBuf, output: PathBuf },
+    /// Copy every complete chunk of a crashed or damaged log into a clean file.
+    Recover {
+        file: PathBuf,
+        /// Output file (default: FILE's stem + .recovered.mcap beside it).
+        #[arg(short, long, conflicts_with = "in_place")]
+        output: Option<PathBuf>,
+        /// Replace FILE (via a temporary, renamed once complete).
+        #[arg(long)]
+        in_place: bool,
+    },
+}
+
+fn warn_problems(file: &Path, problems: &[Problem]) {
+    for p in problems {
+        eprintln!("oberon log: {}: {p}", file.display());
+    }
+    if !problems.is_empty() {
+        eprintln!(
+            "oberon log: {}: {} damaged or incomplete part(s) skipped",
+            file.display(),
+            problems.len()
+        );
+    }
+}
+
+pub fn run(args: LogArgs) -> anyhow::Result<()> {
+    match args.command {
+        LogCommand::Info { file, json, scan } => {
+            let info = info::log_info(&file, scan)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&info)?);
+            } else {
+                print!("{}", info::info_text(&info));
+            }
+        }
+        LogCommand::Cat { file, filters } => {
+            let sel = filters.selection()?;
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::new(stdout.lock());
+            let report = export::for_each(&file, &sel, |rec, h| {
+                writeln!(out, "{}", export::cat_line(rec, h)).map_err(|e| {
+                    oberon_logger::LogError::Output {
+                        reason: e.to_string(),
+                    }
+                })
+            });
+            let _ = out.flush();
+            warn_problems(&file, &report?.problems);
+        }
+        LogCommand::Export {
+            file,
+            format,
+            output,
+            filters,
+        } => {
+            let sel = filters.selection()?;
+            let report = match (format, &output) {
+                (Format::Jsonl, None) => {
+                    let stdout = std::io::stdout();
+                    let mut out = std::io::BufWriter::new(stdout.lock());
+                    let r = export::export_jsonl(&file, &sel, &mut out)?;
+                    out.flush().context("cannot write stdout")?;
+                    r
+                }
+                (Format::Jsonl, Some(o)) => {
+                    let f = std::fs::File::create(o)
+                        .with_context(|| format!("cannot create {}", o.display()))?;
+                    let mut out = std::io::BufWriter::new(f);
+                    let r = export::export_jsonl(&file, &sel, &mut out)?;
+                    out.flush()
+                        .with_context(|| format!("cannot write {}", o.display()))?;
+                    r
+                }
+                (Format::McapJson, None) => {
+                    anyhow::bail!("--format mcap-json needs an output file: -o OUT.mcap")
+                }
+                (Format::McapJson, Some(o)) => {
+                    let f = std::fs::File::create(o)
+                        .with_context(|| format!("cannot create {}", o.display()))?;
+                    export::export_mcap_json(&file, &sel, std::io::BufWriter::new(f), o)?
+                }
+            };
+            warn_problems(&file, &report.problems);
+            if let Some(o) = output {
+                eprintln!(
+                    "oberon log: {} messages written to {}",
+                    report.messages,
+                    o.display()
+                );
+            }
+        }
+        LogCommand::Import { input, output } => {
+            let stats = import::import_jsonl(&input, &output)?;
+            eprintln!(
+                "oberon log: {} messages written to {}",
+                stats.messages,
+                output.display()
+            );
+        }
+        LogCommand::Recover {
+            file,
+            output,
+            in_place,
+        } => {
+            let report = recover::recover(&file, output.as_deref(), in_place)?;
+            warn_problems(&file, &report.problems);
+            println!(
+                "recovered {} messages from {} into {}{}",
+                report.messages,
+                file.display(),
+                report.output.display(),
+                if report.was_clean {
+                    " (the file was closed cleanly)"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,91 @@
+//! `oberon logger`: the DataLogger process.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::Context;
+use clap::Args;
+use oberon_logger::logger::{self, LoggerConfig};
+
+use super::client_args::ClientArgs;
+
+#[derive(Debug, Args)]
+pub struct LoggerArgs {
+    #[command(flatten)]
+    pub client: ClientArgs,
+    /// Directory for the log files (one per run, named by start time).
+    #[arg(long, default_value = "logs")]
+    pub log_dir: PathBuf,
+    /// Mission file to store in the log's metadata.
+    #[arg(long)]
+    pub mission: Option<PathBuf>,
+    /// Process name on the bus.
+    #[arg(long, default_value = "logger")]
+    pub name: String,
+    /// Seconds between flushes: a SIGKILL loses at most this much.
+    #[arg(long, default_value_t = 1.0)]
+    pub flush_interval: f64,
+    /// Start a new file after this size (e.g. 500M, 2G).
+    #[arg(long, value_parser = parse_size)]
+    pub rotate_size: Option<u64>,
+    /// Start a new file after this many seconds.
+    #[arg(long)]
+    pub rotate_after: Option<f64>,
+    /// Uncompressed bytes per chunk (e.g. 1M).
+    #[arg(long, value_parser = parse_size, default_value = "1M")]
+    pub chunk_size: u64,
+}
+
+/// `123`, `64k`, `500M`, `2G` (powers of 1024).
+pub fn parse_size(s: &str) -> Result<u64, String> {
+    let s = s.trim();
+    let (num, mul) = match s.chars().last().map(|c| c.to_ascii_uppercase()) {
+        Some('K') => (&s[..s.len() - 1], 1u64 << 10),
+        Some('M') => (&s[..s.len() - 1], 1 << 20),
+        Some('G') => (&s[..s.len() - 1], 1 << 30),
+        _ => (s, 1),
+    };
+    let n: f64 = num
+        .parse()
+        .map_err(|_| format!("{s:?} is not a size such as 500M"))?;
+    if !(n.is_finite() && n > 0.0) {
+        return Err(format!("{s:?} must be positive"));
+    }
+    Ok((n * mul as f64) as u64)
+}
+
+fn seconds(what: &str, s: f64) -> anyhow::Result<Duration> {
+    anyhow::ensure!(
+        s.is_finite() && s > 0.0,
+        "{what} must be a positive number of seconds, not {s}"
+    );
+    Ok(Duration::from_secs_f64(s))
+}
+
+pub fn run(args: LoggerArgs) -> anyhow::Result<()> {
+    let _log = crate::logging::init(&args.name);
+    let mut cfg = LoggerConfig::new(args.client.options(&args.name)?, &args.log_dir);
+    if let Some(path) = &args.mission {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("logger: cannot read mission file {}", path.display()))?;
+        cfg.mission = Some((path.clone(), text));
+    }
+    cfg.flush_interval = seconds("--flush-interval", args.flush_interval)?;
+    cfg.rotate_bytes = args.rotate_size;
+    cfg.rotate_after = args
+        .rotate_after
+        .map(|s| seconds("--rotate-after", s))
+        .transpose()?;
+    cfg.writer.chunk_size = args.chunk_size;
+    let summary = crate::runtime::block_on(logger::run(cfg, crate::runtime::shutdown_signal()))??;
+    for f in &summary.files {
+        println!("{}", f.display());
+    }
+    tracing::info!(
+        messages = summary.messages,
+        bytes = summary.bytes,
+        drops = summary.drops,
+        "logger done"
+    );
+    Ok(())
+}
