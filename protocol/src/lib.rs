@@ -16,10 +16,11 @@ pub mod names;
 pub mod net;
 pub mod payloads;
 pub mod topic;
+pub mod zenoh_keys;
 
 pub use client::{
     Comms, CommsEvent, ConnectError, Message, Options, PublishError, RawMessage, RawSubscription,
-    RecvError, Subscription, DEFAULT_HUB,
+    RecvError, Subscription, ZenohOptions, DEFAULT_HUB,
 };
 pub use control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};
 pub use frame::{Frame, FrameError, DEFAULT_MAX_FRAME};

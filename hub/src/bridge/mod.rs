@@ -4,13 +4,13 @@
 //! since it carries other processes' frames). The router hands it every
 //! broadcast that a local process sent and every point-to-point frame for
 //! a process that lives only on the zenoh side; the bridge puts them under
-//! the keys of `keys.rs` with the frame bytes as payload. What it receives
+//! the keys of `oberon_protocol::zenoh_keys` with the frame bytes as payload. What it receives
 //! from zenoh (remote origin only) it gives the router as frames from the
 //! bridge link, which the router never hands back: no echo, no loops.
 //! Liveliness tokens announce each local process; the bridge reports
 //! remote tokens as joins and leaves.
 
-pub mod keys;
+pub use oberon_protocol::zenoh_keys as keys;
 
 use std::collections::HashMap;
 use std::sync::Arc;

@@ -148,11 +148,41 @@ pub(crate) struct Route {
     pub tx: tokio::sync::mpsc::Sender<Frame>,
 }
 
+/// The reader's copy of the subscription table, refreshed when it changes.
+#[derive(Debug, Default)]
+pub(crate) struct RouteCache {
+    routes: Vec<Route>,
+    version: Option<u64>,
+}
+
+/// Hands a received message frame to every local subscription it matches
+/// (a direct message by name only: the hub delivers it whatever the filters).
+pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame) {
+    let version = inner.subs_version.load(Ordering::Acquire);
+    if cache.version != Some(version) {
+        cache.routes = inner.routes();
+        cache.version = Some(version);
+    }
+    let Ok(header) = frame.header() else {
+        tracing::warn!(process = %inner.opts.name, "undecodable header, frame skipped");
+        return;
+    };
+    let direct = header.dest.is_some();
+    for route in &cache.routes {
+        let wanted = glob_match(&route.name, header.name)
+            && (direct || glob_match(&route.source, header.source));
+        if wanted {
+            // A full subscription makes us wait: the hub then queues for
+            // us and drops the oldest, which it counts.
+            let _ = route.tx.send(frame.clone()).await;
+        }
+    }
+}
+
 async fn read_loop(inner: &Inner, mut half: OwnedReadHalf) -> String {
     let max = inner.opts.max_frame;
     let mut buf = BytesMut::with_capacity(64 * 1024);
-    let mut routes: Vec<Route> = Vec::new();
-    let mut routes_version = u64::MAX;
+    let mut cache = RouteCache::default();
     loop {
         loop {
             let frame = match split_frame(&mut buf, max) {
@@ -162,26 +192,8 @@ async fn read_loop(inner: &Inner, mut half: OwnedReadHalf) -> String {
             };
             if frame.is_control() {
                 handle_control(inner, &frame);
-                continue;
-            }
-            let version = inner.subs_version.load(Ordering::Acquire);
-            if version != routes_version {
-                routes = inner.routes();
-                routes_version = version;
-            }
-            let Ok(header) = frame.header() else {
-                tracing::warn!(process = %inner.opts.name, "undecodable header from hub, frame skipped");
-                continue;
-            };
-            let direct = header.dest.is_some();
-            for route in &routes {
-                let wanted = glob_match(&route.name, header.name)
-                    && (direct || glob_match(&route.source, header.source));
-                if wanted {
-                    // A full subscription makes us wait: the hub then queues
-                    // for us and drops the oldest, which it counts.
-                    let _ = route.tx.send(frame.clone()).await;
-                }
+            } else {
+                dispatch(inner, &mut cache, frame).await;
             }
         }
         if buf.capacity() - buf.len() < 4096 {

@@ -18,9 +18,10 @@ mod link;
 mod options;
 mod outbox;
 mod subscription;
+mod zenoh_link;
 
 pub use error::{ConnectError, PublishError, RecvError};
-pub use options::{Options, DEFAULT_HUB};
+pub use options::{Options, ZenohOptions, DEFAULT_HUB};
 pub use subscription::{Message, RawMessage, RawSubscription, Subscription};
 
 use std::collections::HashMap;
@@ -171,8 +172,24 @@ impl Comms {
             connected: watch::Sender::new(true),
             shutdown: watch::Sender::new(false),
         });
-        let stream = link::establish(&inner).await?;
-        tokio::spawn(supervise(inner.clone(), stream));
+        match inner.opts.zenoh.clone() {
+            Some(z) => {
+                let session = zenoh_link::establish(&inner, &z).await?;
+                let runner = inner.clone();
+                tokio::spawn(async move {
+                    let reason = zenoh_link::run(runner.clone(), session, z).await;
+                    if !runner.is_shut_down() {
+                        tracing::warn!(process = %runner.opts.name, "zenoh link ended: {reason}");
+                    }
+                    runner.connected.send_replace(false);
+                    runner.close_for_good();
+                });
+            }
+            None => {
+                let stream = link::establish(&inner).await?;
+                tokio::spawn(supervise(inner.clone(), stream));
+            }
+        }
         Ok(Comms {
             handle: Arc::new(Handle { inner }),
         })

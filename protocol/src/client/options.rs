@@ -8,6 +8,32 @@ use crate::frame::DEFAULT_MAX_FRAME;
 /// The default hub address, as in MOOS's habit of one well-known port.
 pub const DEFAULT_HUB: &str = "127.0.0.1:7500";
 
+/// Join zenoh directly instead of a hub (`Options::zenoh`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ZenohOptions {
+    pub domain: String,
+    /// `peer`, `client` or `router`.
+    pub mode: String,
+    pub connect: Vec<String>,
+    pub listen: Vec<String>,
+    pub multicast: bool,
+    /// How long to wait for a live process of the same name before joining.
+    pub name_check: Duration,
+}
+
+impl ZenohOptions {
+    pub fn new(domain: impl Into<String>) -> ZenohOptions {
+        ZenohOptions {
+            domain: domain.into(),
+            mode: "peer".into(),
+            connect: Vec::new(),
+            listen: Vec::new(),
+            multicast: false,
+            name_check: super::zenoh_link::DEFAULT_NAME_CHECK,
+        }
+    }
+}
+
 /// Connection options; `Options::new(name, hub)` gives sensible defaults.
 #[derive(Debug, Clone)]
 pub struct Options {
@@ -32,6 +58,8 @@ pub struct Options {
     pub subscription_capacity: usize,
     pub backoff_min: Duration,
     pub backoff_max: Duration,
+    /// When set, the process joins zenoh directly and `hub` is unused.
+    pub zenoh: Option<ZenohOptions>,
 }
 
 impl Options {
@@ -52,7 +80,14 @@ impl Options {
             subscription_capacity: 4096,
             backoff_min: Duration::from_millis(50),
             backoff_max: Duration::from_secs(2),
+            zenoh: None,
         }
+    }
+
+    /// A process on zenoh without a hub (`hub` is ignored).
+    pub fn zenoh(mut self, zenoh: ZenohOptions) -> Self {
+        self.zenoh = Some(zenoh);
+        self
     }
 
     pub fn token(mut self, token: Option<String>) -> Self {

@@ -34,7 +34,41 @@ pub fn alive_process<'a>(domain: &str, key: &'a str) -> Option<&'a str> {
     key.strip_prefix("oberon/")?
         .strip_prefix(domain)?
         .strip_prefix("/alive/")
-        .filter(|p| oberon_protocol::names::is_process_name(p))
+        .filter(|p| crate::names::is_process_name(p))
+}
+
+/// The key expression a subscription's globs select: a whole-chunk `*`
+/// stays `*`; a partial glob becomes zenoh's `$*` (and `?` too, which zenoh
+/// lacks: the client then filters by the glob itself).
+pub fn glob_to_chunk(glob: &str) -> String {
+    if glob == "*" || !glob.contains(['*', '?']) {
+        return glob.to_owned();
+    }
+    let mut out = String::new();
+    for c in glob.chars() {
+        if c == '*' || c == '?' {
+            if !out.ends_with("$*") {
+                out.push_str("$*");
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The key expression of a broadcast subscription.
+pub fn subscription_key(domain: &str, name_glob: &str, source_glob: &str) -> String {
+    format!(
+        "oberon/{domain}/msg/{}/{}",
+        glob_to_chunk(name_glob),
+        glob_to_chunk(source_glob)
+    )
+}
+
+/// Everything addressed to one process.
+pub fn direct_key(domain: &str, process: &str) -> String {
+    format!("oberon/{domain}/to/{process}/**")
 }
 
 /// A domain is one key chunk: no `/`, no wildcards.
@@ -67,6 +101,13 @@ mod tests {
         assert_eq!(alive_process("pool", "oberon/other/alive/sonar"), None);
         assert_eq!(alive_process("pool", "oberon/pool/alive/Bad Name"), None);
         assert!(is_valid_domain("pool-trial"));
+        assert_eq!(glob_to_chunk("*"), "*");
+        assert_eq!(glob_to_chunk("HEAD*"), "HEAD$*");
+        assert_eq!(glob_to_chunk("H?AD**"), "H$*AD$*");
+        assert_eq!(
+            subscription_key("d", "HEADING", "s*"),
+            "oberon/d/msg/HEADING/s$*"
+        );
         assert!(!is_valid_domain("a/b") && !is_valid_domain("*") && !is_valid_domain(""));
     }
 }
