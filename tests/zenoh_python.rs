@@ -16,6 +16,7 @@ const PY_NOTE: Topic<String> = Topic::new("PY_NOTE");
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_python_zenoh_client_reads_and_writes_frames_by_the_documented_scheme() {
+    common::python_with("zenoh", "eclipse-zenoh==1.10.2");
     let port = free_port();
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let hub = Hub::start_with(&[
@@ -28,7 +29,7 @@ async fn a_python_zenoh_client_reads_and_writes_frames_by_the_documented_scheme(
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
-            .expect("python3 with eclipse-zenoh (installed by .ci/run)"),
+            .expect("run python3"),
     };
     let stdout = python.child.stdout.take().expect("stdout");
     let sampler = hub.client("sampler").await;

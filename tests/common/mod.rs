@@ -102,3 +102,28 @@ pub async fn within<F: std::future::Future>(what: &str, f: F) -> F::Output {
         .await
         .unwrap_or_else(|_| panic!("timed out waiting for {what}"))
 }
+
+/// Makes sure `python3` can import `module`, installing `package` from PyPI
+/// on first use (a fresh machine has neither). Serialised across test
+/// processes by a lock file, since parallel pip runs trample each other.
+pub fn python_with(module: &str, package: &str) {
+    let importable = || {
+        Command::new("python3")
+            .args(["-c", &format!("import {module}")])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false)
+    };
+    if importable() {
+        return;
+    }
+    let lock = std::env::temp_dir().join("oberon-tests-pip.lock");
+    let status = Command::new("flock")
+        .arg(&lock)
+        .args(["python3", "-m", "pip", "install", "--quiet", package])
+        .status()
+        .expect("run pip");
+    assert!(status.success() && importable(), "cannot install {package} for python3");
+}
