@@ -225,7 +225,7 @@ fn bench_json_reports_every_pattern_for_every_transport() {
     );
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON document");
     let results = doc["results"].as_array().expect("results");
-    for transport in ["hub", "zenoh", "bridge"] {
+    for transport in ["hub", "zenoh", "bridge", "comms"] {
         let of = |pattern: &str| {
             results
                 .iter()

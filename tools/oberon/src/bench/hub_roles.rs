@@ -4,7 +4,7 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use oberon_protocol::{now_ns, Comms, Options};
+use oberon_protocol::{now_ns, Comms, Options, ZenohOptions};
 
 use super::stats::{one_way_us, SinkReport};
 use super::RoleArgs;
@@ -27,6 +27,12 @@ async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result
     let mut opts = Options::new(name, &args.hub)
         .reconnect(false)
         .outbox_bytes(4 << 20);
+    if args.zenoh_listen.is_some() || args.zenoh_connect.is_some() {
+        let mut z = ZenohOptions::new("bench");
+        z.listen = args.zenoh_listen.iter().cloned().collect();
+        z.connect = args.zenoh_connect.iter().cloned().collect();
+        opts = opts.zenoh(z);
+    }
     if big_queue {
         opts = opts.queue(1 << 22, 1 << 30).subscription_capacity(1 << 16);
     }

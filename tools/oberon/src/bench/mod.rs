@@ -30,7 +30,9 @@ pub enum Transports {
     Hub,
     Zenoh,
     Bridge,
-    /// hub, zenoh and bridge
+    /// Comms over zenoh without a hub
+    Comms,
+    /// hub, zenoh, bridge and comms
     All,
 }
 
@@ -41,7 +43,8 @@ impl Transports {
             Transports::Hub => &["hub"],
             Transports::Zenoh => &["zenoh"],
             Transports::Bridge => &["bridge"],
-            Transports::All => &["hub", "zenoh", "bridge"],
+            Transports::Comms => &["comms"],
+            Transports::All => &["hub", "zenoh", "bridge", "comms"],
         }
     }
 }
@@ -91,6 +94,12 @@ pub struct RoleArgs {
     pub hub: String,
     #[arg(long)]
     pub endpoint: Option<String>,
+    /// Comms over zenoh without a hub: listen here.
+    #[arg(long)]
+    pub zenoh_listen: Option<String>,
+    /// Comms over zenoh without a hub: connect here.
+    #[arg(long)]
+    pub zenoh_connect: Option<String>,
     #[arg(long, default_value_t = 100)]
     pub size: usize,
     #[arg(long, value_delimiter = ',', default_value = "100")]
@@ -107,26 +116,33 @@ pub struct RoleArgs {
 
 pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("bench");
-    match args.role {
-        Role::Echo => crate::runtime::block_on(hub_roles::echo(args))?,
-        Role::Ping => crate::runtime::block_on(hub_roles::ping(args))?,
-        Role::Sink => crate::runtime::block_on(hub_roles::sink(args))?,
-        Role::Flood => crate::runtime::block_on(hub_roles::flood(args))?,
-        zenoh_role => {
-            let runtime = tokio::runtime::Builder::new_multi_thread()
-                .worker_threads(1)
-                .enable_all()
-                .build()?;
-            runtime.block_on(async move {
-                match zenoh_role {
-                    Role::ZenohEcho => zenoh_roles::echo(args).await,
-                    Role::ZenohPing => zenoh_roles::ping(args).await,
-                    Role::ZenohSink => zenoh_roles::sink(args).await,
-                    _ => zenoh_roles::flood(args).await,
-                }
-            })
+    let needs_zenoh_runtime = args.zenoh_listen.is_some()
+        || args.zenoh_connect.is_some()
+        || matches!(
+            args.role,
+            Role::ZenohEcho | Role::ZenohPing | Role::ZenohSink | Role::ZenohFlood
+        );
+    let role = async move {
+        match args.role {
+            Role::Echo => hub_roles::echo(args).await,
+            Role::Ping => hub_roles::ping(args).await,
+            Role::Sink => hub_roles::sink(args).await,
+            Role::Flood => hub_roles::flood(args).await,
+            Role::ZenohEcho => zenoh_roles::echo(args).await,
+            Role::ZenohPing => zenoh_roles::ping(args).await,
+            Role::ZenohSink => zenoh_roles::sink(args).await,
+            Role::ZenohFlood => zenoh_roles::flood(args).await,
         }
+    };
+    if !needs_zenoh_runtime {
+        return crate::runtime::block_on(role)?;
     }
+    // zenoh needs a multi-thread runtime.
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()?;
+    runtime.block_on(role)
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
@@ -208,6 +224,14 @@ fn meeting_point(
                 children.hub(&["--zenoh", "--domain", "bench", "--zenoh-connect", &zenoh])?;
             (vec!["--hub".into(), sender], vec!["--hub".into(), receiver])
         }
+        "comms" => {
+            // The flood listens and its sinks connect (latency swaps them).
+            let endpoint = format!("tcp/127.0.0.1:{}", free_port()?);
+            (
+                vec!["--zenoh-listen".into(), endpoint.clone()],
+                vec!["--zenoh-connect".into(), endpoint],
+            )
+        }
         _ => {
             let endpoint = vec![
                 "--endpoint".into(),
@@ -227,7 +251,11 @@ fn with_args<'a>(base: &'a [String], extra: &[&'a str]) -> Vec<&'a str> {
 
 fn latency(args: &BenchArgs, transport: &str) -> anyhow::Result<Vec<BenchResult>> {
     let mut children = Children::default();
-    let (sender, receiver) = meeting_point(&mut children, transport)?;
+    let (mut sender, mut receiver) = meeting_point(&mut children, transport)?;
+    if transport == "comms" {
+        // The echo starts first, so it is the one that listens.
+        std::mem::swap(&mut sender, &mut receiver);
+    }
     let (echo_role, ping_role) = match transport {
         "zenoh" => (Role::ZenohEcho, Role::ZenohPing),
         _ => (Role::Echo, Role::Ping),
@@ -286,15 +314,16 @@ fn flood(args: &BenchArgs, transport: &str, subscribers: usize) -> anyhow::Resul
         &sender,
         &["--count", &count, "--size", &size, "--peers", &peers],
     );
-    // The zenoh flood listens and waits for its sinks; the hub flood needs
-    // its sinks subscribed first.
+    // Over zenoh the flood listens and waits for its sinks; through a hub
+    // the sinks subscribe first.
     let zenoh_flood = match transport {
         "zenoh" => Some(children.role(Role::ZenohFlood, &flood_args)?),
+        "comms" => Some(children.role(Role::Flood, &flood_args)?),
         _ => None,
     };
     let mut sinks = Vec::new();
     for id in 0..subscribers {
-        let role = if zenoh_flood.is_some() {
+        let role = if transport == "zenoh" {
             Role::ZenohSink
         } else {
             Role::Sink
