@@ -35,6 +35,9 @@ pub struct BridgeConfig {
     pub domain: String,
     /// Multicast scouting (off by default: explicit endpoints are predictable).
     pub multicast: bool,
+    /// zenoh link lease: how soon a silent peer counts as gone (zenoh's
+    /// default is 10 s).
+    pub lease_ms: Option<u64>,
 }
 
 impl Default for BridgeConfig {
@@ -45,6 +48,7 @@ impl Default for BridgeConfig {
             listen: Vec::new(),
             domain: "default".into(),
             multicast: false,
+            lease_ms: None,
         }
     }
 }
@@ -91,6 +95,9 @@ pub(crate) async fn open(config: &BridgeConfig) -> Result<zenoh::Session, String
     set("scouting/multicast/enabled", config.multicast.to_string())?;
     set("listen/endpoints", json_list(&config.listen))?;
     set("connect/endpoints", json_list(&config.connect))?;
+    if let Some(lease) = config.lease_ms {
+        set("transport/link/tx/lease", lease.to_string())?;
+    }
     zenoh::open(z)
         .await
         .map_err(|e| zerr("cannot open a session", e))

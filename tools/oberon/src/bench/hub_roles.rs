@@ -180,3 +180,23 @@ pub async fn flood(args: RoleArgs) -> anyhow::Result<()> {
     comms.close().await;
     report(&serde_json::json!({"sent": args.count, "start_ns": start, "end_ns": end}))
 }
+
+/// A paced source for link tests: `count` ticks at `rate` Hz, each carrying
+/// its number, so a receiver can count what a network cut lost.
+pub async fn ticker(args: RoleArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.rate > 0.0 && args.rate.is_finite(),
+        "--rate must be positive"
+    );
+    let comms = connect("bench-ticker", &args, false).await?;
+    ready();
+    let mut interval = tokio::time::interval(Duration::from_secs_f64(1.0 / args.rate));
+    for tick in 0..args.count {
+        interval.tick().await;
+        comms
+            .publish_raw("BENCH_TICK", None, RAW, &tick.to_le_bytes())
+            .await?;
+    }
+    comms.close().await;
+    Ok(())
+}

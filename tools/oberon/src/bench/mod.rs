@@ -84,6 +84,8 @@ pub enum Role {
     ZenohPing,
     ZenohSink,
     ZenohFlood,
+    /// Publishes BENCH_TICK (payload: the tick number, u64 LE) at --rate Hz.
+    Ticker,
 }
 
 /// A bench role, run by `oberon bench-role` in its own process.
@@ -112,6 +114,9 @@ pub struct RoleArgs {
     pub id: usize,
     #[arg(long, default_value_t = 1)]
     pub peers: usize,
+    /// Ticks per second (ticker).
+    #[arg(long, default_value_t = 100.0)]
+    pub rate: f64,
 }
 
 pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
@@ -132,6 +137,7 @@ pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
             Role::ZenohPing => zenoh_roles::ping(args).await,
             Role::ZenohSink => zenoh_roles::sink(args).await,
             Role::ZenohFlood => zenoh_roles::flood(args).await,
+            Role::Ticker => hub_roles::ticker(args).await,
         }
     };
     if !needs_zenoh_runtime {

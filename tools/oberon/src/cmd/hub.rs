@@ -39,6 +39,10 @@ pub struct HubArgs {
     /// Turn zenoh's multicast scouting on (off: explicit endpoints only).
     #[arg(long, requires = "zenoh")]
     pub zenoh_multicast: bool,
+    /// zenoh link lease in milliseconds: a peer silent this long is gone
+    /// (zenoh's default: 10000).
+    #[arg(long, requires = "zenoh")]
+    pub zenoh_lease_ms: Option<u64>,
     /// Key prefix chunk that separates suites sharing a zenoh network.
     #[arg(long, default_value = "default", requires = "zenoh")]
     pub domain: String,
@@ -63,6 +67,7 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
             listen: args.zenoh_listen.clone(),
             domain: args.domain.clone(),
             multicast: args.zenoh_multicast,
+            lease_ms: args.zenoh_lease_ms,
         }),
         ..HubConfig::default()
     };
