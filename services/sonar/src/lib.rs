@@ -7,9 +7,11 @@
 //! synthesis for the `sim` back end; and the thesis's processing, principal
 //! returns (6.2.1) and point landmarks (6.2.2).
 //!
-//! It must not do I/O: no networking, no bus, no serial ports, no files, no
-//! clocks or threads. Callers pass bytes, pings, time stamps and noise in,
-//! and get values out; the process crate wires them to the bus and devices.
+//! The modules other than `process` must not do I/O: no networking, no bus,
+//! no serial ports, no files, no clocks or threads. Callers pass bytes,
+//! pings, time stamps and noise in, and get values out. `process` is the
+//! `oberon sonar` process (`run(config, shutdown)`), the one part that
+//! talks to the bus.
 
 pub mod angle;
 pub mod capture;
@@ -20,6 +22,7 @@ pub mod imagenex;
 pub mod landmarks;
 pub mod packet;
 pub mod principal;
+pub mod process;
 pub mod processor;
 pub mod scan;
 pub mod seanet;

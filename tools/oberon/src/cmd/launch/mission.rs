@@ -45,6 +45,7 @@ pub struct Mission {
     pub sampler: oberon_sampler::Settings,
     pub vsi: oberon_vsi::Settings,
     pub pid: oberon_pid::Settings,
+    pub sonar: oberon_sonar::SonarConfig,
 }
 
 /// The file's top level.
@@ -64,6 +65,8 @@ struct Document {
     vsi: oberon_vsi::Settings,
     #[serde(default)]
     pid: oberon_pid::Settings,
+    #[serde(default)]
+    sonar: oberon_sonar::SonarConfig,
 }
 
 /// `[mission]`.
@@ -257,6 +260,9 @@ pub fn parse(text: &str, origin: Origin) -> Result<Mission, MissionError> {
     doc.pid
         .validate()
         .map_err(|e| at(format!("pid.{}", e.key), e.message))?;
+    doc.sonar
+        .validate()
+        .map_err(|e| at(format!("sonar.{}", e.key), e.reason))?;
     Ok(Mission {
         origin,
         info: doc.mission,
@@ -266,6 +272,7 @@ pub fn parse(text: &str, origin: Origin) -> Result<Mission, MissionError> {
         sampler: doc.sampler,
         vsi: doc.vsi,
         pid: doc.pid,
+        sonar: doc.sonar,
     })
 }
 
