@@ -309,12 +309,10 @@ const BLOB: Topic<Vec<u8>> = Topic::new("BLOB");
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_full_disk_is_a_clear_error_on_the_bus_and_in_the_exit_status() {
     let scratch = Scratch::new("log-full");
-    let Some(fs) = SmallFs::mount(&scratch.path("small")) else {
-        // Not root, or no tmpfs: the writer path is tested on /dev/full in
-        // services/logger/tests/writer.rs; say so rather than pass silently.
-        eprintln!("SKIPPED the process-level full-disk check: cannot mount a 1 MiB tmpfs (needs root); see writer_reports_a_full_device");
-        return;
-    };
+    // Needs root for the mount (CI runs as root); the writer path alone is
+    // also tested on /dev/full in services/logger/tests/writer.rs.
+    let fs = SmallFs::mount(&scratch.path("small"))
+        .expect("cannot mount a 1 MiB tmpfs: this test needs root");
     let hub = Hub::start();
     let watcher = hub.client("watcher").await;
     let mut status = watcher.subscribe(&LOGGER_STATUS).from("logger");
@@ -448,7 +446,8 @@ fn export_import_round_trip_is_exact_and_mcap_json_opens_in_python() {
         json_mcap.to_str().expect("utf-8"),
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    // The `mcap` Python library (pip install mcap; .ci/run installs it).
+    // The `mcap` Python library, installed on first use.
+    common::python_with("mcap.reader", "mcap");
     let script = r#"
 import json, sys
 from mcap.reader import make_reader

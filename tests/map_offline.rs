@@ -572,3 +572,35 @@ async fn map_run_reads_a_log_written_by_the_logger() {
     }
     assert_eq!(doc["gpf"]["constraints"]["constraints_used"], 3);
 }
+
+/// With `--labels ignore` both filters associate by NIS gating; the metrics name each
+/// associated landmark by the (ignored) labels of its observations.
+#[test]
+fn unlabelled_observations_are_associated_by_gating() {
+    let s = Scratch::new("unlabelled");
+    let input = write_pool(&s);
+    let doc = run_json(&input, &["--init-from-truth", "--labels", "ignore"]);
+    let (g, a) = (
+        landmarks_by_id(&doc["gpf"]["landmarks"]),
+        landmarks_by_id(&doc["amf"]["landmarks"]),
+    );
+    // six targets, six associated landmarks each, with ids given by the associator
+    assert_eq!(g.len(), 6, "{g:?}");
+    assert_eq!(a.len(), 6, "{a:?}");
+    assert!(
+        g.keys().chain(a.keys()).all(|&id| id >= 1000),
+        "{g:?} {a:?}"
+    );
+    let m = &doc["metrics"];
+    for k in ["gpf", "amf"] {
+        assert_eq!(m[k]["landmarks"], 6, "{k}: one estimate per target, {m}");
+    }
+    // The targets are 6 m apart, so a wrong association would show as metres. The
+    // AMF keeps the labelled bound (0.06 m); the GPF fuses fewer ACRM observations
+    // (observations gated as ambiguous against its own, coarser vehicle estimate are
+    // dropped; measured 0.03-0.12 m), so it gets 0.25 m.
+    println!("unlabelled pool trial metrics: {m:#}");
+    let ea = f(&m["amf"]["rmse_aligned"]);
+    let eg = f(&m["gpf"]["rmse_aligned"]);
+    assert!(ea < 0.06 && eg < 0.25, "AMF {ea}, GPF {eg}");
+}

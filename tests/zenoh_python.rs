@@ -20,7 +20,13 @@ async fn a_python_zenoh_client_reads_and_writes_frames_by_the_documented_scheme(
     let port = free_port();
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let hub = Hub::start_with(&[
-        "--listen", "127.0.0.1:0", "--zenoh", "--domain", "pytest", "--zenoh-listen", &endpoint,
+        "--listen",
+        "127.0.0.1:0",
+        "--zenoh",
+        "--domain",
+        "pytest",
+        "--zenoh-listen",
+        &endpoint,
     ]);
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/zenoh_peer.py");
     let mut python = common::Proc {
@@ -45,7 +51,13 @@ async fn a_python_zenoh_client_reads_and_writes_frames_by_the_documented_scheme(
     let line = within("python to decode a HEADING", async {
         loop {
             sampler
-                .publish(&HEADING, &Heading { heading: 1.25, sigma: 0.5 })
+                .publish(
+                    &HEADING,
+                    &Heading {
+                        heading: 1.25,
+                        sigma: 0.5,
+                    },
+                )
                 .await
                 .expect("pub");
             tokio::time::sleep(Duration::from_millis(100)).await;
@@ -61,11 +73,17 @@ async fn a_python_zenoh_client_reads_and_writes_frames_by_the_documented_scheme(
     assert_eq!(seen["source"], "sampler");
     assert_eq!(seen["dest"], serde_json::Value::Null);
     assert_eq!(seen["schema"].as_u64(), Some(u64::from(Heading::SCHEMA)));
-    assert_eq!(seen["heading_schema"], seen["schema"], "the documented schema hash");
+    assert_eq!(
+        seen["heading_schema"], seen["schema"],
+        "the documented schema hash"
+    );
     assert_eq!(seen["heading"], 1.25);
     assert_eq!(seen["sigma"], 0.5);
 
-    let note = within("a frame built in Python", notes.recv()).await.expect("open").expect("typed");
+    let note = within("a frame built in Python", notes.recv())
+        .await
+        .expect("open")
+        .expect("typed");
     assert_eq!(note.value, "hello from python");
     assert_eq!(note.header.source, "py-client");
 }

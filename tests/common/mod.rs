@@ -125,5 +125,8 @@ pub fn python_with(module: &str, package: &str) {
         .args(["python3", "-m", "pip", "install", "--quiet", package])
         .status()
         .expect("run pip");
-    assert!(status.success() && importable(), "cannot install {package} for python3");
+    assert!(
+        status.success() && importable(),
+        "cannot install {package} for python3"
+    );
 }

@@ -113,6 +113,24 @@ pub struct Mapper {
     history: History,
     truth_track: Vec<(f64, Vector2<f64>)>,
     truth_lm: HashMap<LandmarkId, Vector2<f64>>,
+    /// With labels ignored: the sensor labels seen per associated landmark, so that
+    /// the metrics can name each associated landmark by its majority label.
+    votes_amf: HashMap<LandmarkId, HashMap<LandmarkId, u32>>,
+    votes_gpf: HashMap<LandmarkId, HashMap<LandmarkId, u32>>,
+}
+
+/// The majority label of each associated landmark.
+fn majority(
+    votes: &HashMap<LandmarkId, HashMap<LandmarkId, u32>>,
+) -> HashMap<LandmarkId, LandmarkId> {
+    votes
+        .iter()
+        .filter_map(|(&id, v)| {
+            v.iter()
+                .max_by_key(|&(&label, &n)| (n, std::cmp::Reverse(label)))
+                .map(|(&label, _)| (id, label))
+        })
+        .collect()
 }
 
 impl Mapper {
@@ -173,6 +191,8 @@ impl Mapper {
             history: History::default(),
             truth_track: Vec::new(),
             truth_lm: HashMap::new(),
+            votes_amf: HashMap::new(),
+            votes_gpf: HashMap::new(),
         })
     }
 
@@ -360,6 +380,10 @@ impl Mapper {
                 None
             }
         };
+        let ignored = self.cfg.association.labels == LabelPolicy::Ignore;
+        if let (true, Some(id), Some(l)) = (ignored, amf_id, label) {
+            *self.votes_amf.entry(id).or_default().entry(l).or_default() += 1;
+        }
         if let Some(id) = amf_id {
             match self.amf.observe(id, &obs)? {
                 AmfOutcome::Updated { .. } => {
@@ -426,6 +450,9 @@ impl Mapper {
             }
         };
         let Some(gid) = gid else { return Ok(step) };
+        if let (true, Some(l)) = (ignored, label) {
+            *self.votes_gpf.entry(gid).or_default().entry(l).or_default() += 1;
+        }
         if self.seed.is_none() {
             // default seed: the first landmark seen, where the vehicle estimate and
             // this observation put it
@@ -554,7 +581,25 @@ impl Mapper {
         out.gpf.seed = self.seed();
         out.amf.landmarks = self.amf.landmarks();
         if !self.truth_lm.is_empty() {
-            out.metrics = Some(metrics(&out, &self.truth_lm, &self.truth_track));
+            if self.votes_amf.is_empty() && self.votes_gpf.is_empty() {
+                out.metrics = Some(metrics(&out, &self.truth_lm, &self.truth_track));
+            } else {
+                // labels were ignored by the filters: name each associated landmark by
+                // the labels of the observations associated with it, for the metrics only
+                let (ma, mg) = (majority(&self.votes_amf), majority(&self.votes_gpf));
+                let mut named = out.clone();
+                for l in &mut named.amf.landmarks {
+                    l.id = ma.get(&l.id).copied().unwrap_or(LandmarkId::MAX);
+                }
+                for l in &mut named.gpf.landmarks {
+                    l.id = mg.get(&l.id).copied().unwrap_or(LandmarkId::MAX);
+                }
+                for r in &mut named.gpf.relative {
+                    r.i = mg.get(&r.i).copied().unwrap_or(LandmarkId::MAX);
+                    r.j = mg.get(&r.j).copied().unwrap_or(LandmarkId::MAX);
+                }
+                out.metrics = Some(metrics(&named, &self.truth_lm, &self.truth_track));
+            }
         }
         Ok((out, self.history))
     }

@@ -12,10 +12,12 @@
 //!
 //! Time is the header stamp of each message (seconds since the UNIX epoch). The suite
 //! publishes no odometry message, so motion comes from THRUSTER_CMD: the vehicle counts
-//! as moving while the port or starboard command exceeds
-//! [`ProcessConfig::moving_threshold`] and for [`ProcessConfig::settle`] seconds after
-//! (move-then-stop, 6.3.2). That tells the AMF when to add process noise and the ACRM
-//! pairer not to pair across a move (4.3.8).
+//! as moving while the surge demand `(port + starboard) / 2` exceeds
+//! [`ProcessConfig::moving_threshold`] in magnitude and for [`ProcessConfig::settle`]
+//! seconds after (move-then-stop, 6.3.2; the differential that holds the heading at a
+//! waypoint is not a move). That tells the AMF when to add process noise (with no
+//! displacement known, a random walk of [`ProcessConfig::new`]'s `q_xy`, sized for the
+//! vehicle's speed) and the ACRM pairer not to pair across a move (4.3.8).
 //!
 //! Bad messages (wrong schema, invalid numbers) are logged and skipped, never fatal.
 
@@ -41,7 +43,7 @@ pub struct ProcessConfig {
     pub options: Options,
     /// The filters' settings.
     pub mapper: OfflineConfig,
-    /// |port| or |starboard| thruster command above which the vehicle moves (0..1).
+    /// |surge demand| = |port + starboard| / 2 above which the vehicle moves (0..1).
     pub moving_threshold: f64,
     /// Seconds after the last moving command until the vehicle counts as still.
     pub settle: f64,
@@ -50,12 +52,15 @@ pub struct ProcessConfig {
 }
 
 impl ProcessConfig {
-    /// Defaults for `options`.
+    /// Defaults for `options`. With no odometry the AMF's position random walk while
+    /// moving must cover the unknown displacement: 0.25 m^2/s (about 0.5 m/s).
     pub fn new(options: Options) -> Self {
+        let mut mapper = OfflineConfig::default();
+        mapper.amf.q_xy = 0.25;
         Self {
             options,
-            mapper: OfflineConfig::default(),
-            moving_threshold: 0.02,
+            mapper,
+            moving_threshold: 0.05,
             settle: 2.0,
             amf_map_period: 1.0,
         }
@@ -314,7 +319,7 @@ impl Live {
     async fn on_thrust(&mut self, msg: Message<ThrusterCmd>) -> Result<(), ProcessError> {
         let t = seconds(msg.header.stamp);
         let c = msg.value;
-        let active = c.port.abs().max(c.starboard.abs()) > self.cfg.moving_threshold;
+        let active = (0.5 * (c.port + c.starboard)).abs() > self.cfg.moving_threshold;
         if !active {
             return self.settle(t).await;
         }

@@ -250,27 +250,41 @@ pub fn project_cycle_space(
         |a: usize| unknown[a].map_or_else(Vector2::zeros, |u| Vector2::new(x[2 * u], x[2 * u + 1]));
     // eq. 4.34 in landmark coordinates: p_rc = x_j - x_i
     let p_rc: Vec<Vector2<f64>> = ends.iter().map(|&(a, b)| pos(b) - pos(a)).collect();
-    // eq. 4.35: P_rc(k, l) = D_k S D_l^T, D_k = e_j - e_i
-    let sblk = |p: Option<usize>, q: Option<usize>| -> Matrix2<f64> {
+    // eq. 4.35: P_rc(k, l) = D_k S D_l^T, D_k = e_j - e_i, entry by entry on the
+    // column-major storage (written exactly symmetric: no symmetrisation needed)
+    let (s2, n2) = (2 * m, 2 * n);
+    let ss = S.as_slice();
+    let idx: Vec<[Option<usize>; 2]> = ends
+        .iter()
+        .map(|&(a, b)| [unknown[a], unknown[b]])
+        .collect();
+    // S entry (2p + u, 2q + v), zero for a gauge landmark
+    let sv = |p: Option<usize>, u: usize, q: Option<usize>, v: usize| -> f64 {
         match (p, q) {
-            (Some(p), Some(q)) => S.fixed_view::<2, 2>(2 * p, 2 * q).into_owned(),
-            _ => Matrix2::zeros(),
+            (Some(p), Some(q)) => ss[(2 * p + u) + (2 * q + v) * s2],
+            _ => 0.0,
         }
     };
-    let mut P_rc = DMatrix::<f64>::zeros(2 * n, 2 * n);
-    for k in 0..n {
-        let (ka, kb) = (unknown[ends[k].0], unknown[ends[k].1]);
-        for l in k..n {
-            let (la, lb) = (unknown[ends[l].0], unknown[ends[l].1]);
-            let blk = sblk(kb, lb) - sblk(kb, la) - sblk(ka, lb) + sblk(ka, la);
-            P_rc.fixed_view_mut::<2, 2>(2 * k, 2 * l).copy_from(&blk);
-            if l != k {
-                P_rc.fixed_view_mut::<2, 2>(2 * l, 2 * k)
-                    .copy_from(&blk.transpose());
+    let mut P_rc = DMatrix::<f64>::zeros(n2, n2);
+    {
+        let pr = P_rc.as_mut_slice();
+        for (l, &[la, lb]) in idx.iter().enumerate() {
+            for (k, &[ka, kb]) in idx.iter().enumerate().take(l + 1) {
+                for u in 0..2 {
+                    for v in 0..2 {
+                        if k == l && v < u {
+                            continue;
+                        }
+                        let val = sv(kb, u, lb, v) - sv(kb, u, la, v) - sv(ka, u, lb, v)
+                            + sv(ka, u, la, v);
+                        let (r, c) = (2 * k + u, 2 * l + v);
+                        pr[r + c * n2] = val;
+                        pr[c + r * n2] = val;
+                    }
+                }
             }
         }
     }
-    symmetrise(&mut P_rc);
     // fundamental cycles are independent: every row is kept
     counts.rank = rows.len();
     let max_residual = rows

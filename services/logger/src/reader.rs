@@ -23,6 +23,9 @@ const OP_CHUNK: u8 = 0x06;
 const OP_METADATA: u8 = 0x0C;
 const OP_DATA_END: u8 = 0x0F;
 const OP_FOOTER: u8 = 0x02;
+const OP_HEADER: u8 = 0x01;
+const OP_MESSAGE: u8 = 0x05;
+const OP_MESSAGE_INDEX: u8 = 0x07;
 
 /// One logged message.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -234,20 +237,82 @@ impl<R: Read + Seek> LogReader<R> {
                 }
                 self.pos = next;
             }
-            OP_DATA_END => {
+            OP_DATA_END if len == 4 && self.data_end_fits(start) => {
                 // The summary follows: the index, not messages.
                 self.state.clean_end = true;
                 self.done = true;
             }
             OP_FOOTER => self.done = true,
-            // Header, message indexes and anything unknown: skip by length.
-            0x01 | 0x07 | 0x03..=0x05 | 0x08..=0x0B | 0x0D | 0x0E | 0x80..=0xFF => self.pos = next,
+            OP_HEADER if start == 8 => self.pos = next,
+            OP_MESSAGE_INDEX | OP_MESSAGE => {
+                // Small records; read and parse them so that a damaged
+                // chunk opcode is not skipped silently as one of these.
+                if len > 64 << 20 {
+                    self.problem(start, format!("record 0x{op:02x} of {len} bytes skipped"));
+                } else if let Err(e) = self.read_exact_at(start + 9, len as usize) {
+                    self.problem(start, format!("cannot read a record: {e}"));
+                    self.done = true;
+                    return true;
+                } else if op == OP_MESSAGE {
+                    self.loose_message(start);
+                } else if let Err(e) = mcap::parse_record(op, &self.body) {
+                    self.problem(start, format!("damaged message index skipped: {e}"));
+                }
+                self.pos = next;
+            }
             _ => {
-                self.problem(start, format!("unknown record opcode 0x{op:02x}"));
-                self.resync(start + 1);
+                // Our writer puts nothing else in the data section.
+                self.problem(
+                    start,
+                    format!("unexpected record 0x{op:02x} of {len} bytes skipped"),
+                );
+                self.pos = next;
             }
         }
         true
+    }
+
+    /// A message outside any chunk (not written by our logger, but valid MCAP).
+    fn loose_message(&mut self, start: u64) {
+        let parsed = match mcap::parse_record(OP_MESSAGE, &self.body) {
+            Ok(Record::Message { header, data }) => {
+                frame_record(header.log_time, header.publish_time, &data)
+            }
+            Ok(_) => Err("not a message".to_owned()),
+            Err(e) => Err(e.to_string()),
+        };
+        match parsed {
+            Ok(rec) => self.pending.push_back(Ok(rec)),
+            Err(e) => {
+                self.state.bad_messages += 1;
+                self.problem(start, format!("message skipped: {e}"));
+            }
+        }
+    }
+
+    /// A real DataEnd ends where the footer says the summary starts (or
+    /// right before the footer): a damaged opcode elsewhere is not an end.
+    fn data_end_fits(&mut self, start: u64) -> bool {
+        const TAIL: u64 = 1 + 8 + 20 + 8;
+        let end = start + 9 + 4;
+        if self.len < TAIL || end > self.len - TAIL {
+            return false;
+        }
+        let footer_at = self.len - TAIL;
+        if self.read_exact_at(footer_at, TAIL as usize).is_err()
+            || self.body[0] != OP_FOOTER
+            || &self.body[29..] != MAGIC
+        {
+            return false;
+        }
+        let mut s = [0u8; 8];
+        s.copy_from_slice(&self.body[9..17]);
+        let summary_start = u64::from_le_bytes(s);
+        if summary_start == 0 {
+            end == footer_at
+        } else {
+            end == summary_start
+        }
     }
 
     fn at_end_magic(&mut self, offset: u64) -> bool {
@@ -345,6 +410,22 @@ impl<R: Read + Seek> LogReader<R> {
     }
 }
 
+/// A logged frame checked: it splits as one frame and its header is valid.
+fn frame_record(log_time: u64, publish_time: u64, data: &[u8]) -> Result<LogRecord, String> {
+    let frame =
+        Frame::from_wire(Bytes::copy_from_slice(data), MAX_FRAME).map_err(|e| e.to_string())?;
+    let header = frame.header().map_err(|e| e.to_string())?;
+    header.validate().map_err(|e| e.to_string())?;
+    Ok(LogRecord {
+        log_time,
+        publish_time,
+        frame,
+    })
+}
+
+/// A chunk's good records, and (index, reason) of each damaged message.
+type ChunkContents = (Vec<LogRecord>, Vec<(usize, String)>);
+
 /// Decompresses one chunk body and cuts out its messages. A chunk that
 /// fails as a whole (length, decompression, CRC) is `Err`; single damaged
 /// frames come back in the second list with their index.
@@ -352,9 +433,6 @@ impl<R: Read + Seek> LogReader<R> {
 /// The CRC is checked before any message is taken (a chunk that fails it
 /// yields nothing: its frames cannot be trusted), and every length inside
 /// is capped, so a damaged length cannot make it allocate without bound.
-/// A chunk's good records, and (index, reason) of each damaged message.
-type ChunkContents = (Vec<LogRecord>, Vec<(usize, String)>);
-
 fn decode_chunk(body: &[u8]) -> Result<ChunkContents, String> {
     use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
     let Record::Chunk { header, .. } =
@@ -405,17 +483,9 @@ fn decode_chunk(body: &[u8]) -> Result<ChunkContents, String> {
                     continue;
                 };
                 i += 1;
-                match Frame::from_wire(Bytes::copy_from_slice(&data), MAX_FRAME) {
-                    Ok(frame) => match frame.header().map(|h| h.validate()) {
-                        Ok(Ok(())) => records.push(LogRecord {
-                            log_time: header.log_time,
-                            publish_time: header.publish_time,
-                            frame,
-                        }),
-                        Ok(Err(e)) => bad.push((i, e.to_string())),
-                        Err(e) => bad.push((i, e.to_string())),
-                    },
-                    Err(e) => bad.push((i, e.to_string())),
+                match frame_record(header.log_time, header.publish_time, &data) {
+                    Ok(rec) => records.push(rec),
+                    Err(e) => bad.push((i, e)),
                 }
             }
         }

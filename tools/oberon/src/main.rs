@@ -54,6 +54,8 @@ enum Command {
     Vsi(cmd::vsi::VsiArgs),
     /// Yaw and depth PID with the waypoint helm.
     Pid(cmd::pid::PidArgs),
+    /// The scanning sonar: pings, principal returns, point landmarks; `decode` reads captures.
+    Sonar(cmd::sonar::SonarArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -75,6 +77,7 @@ fn main() -> std::process::ExitCode {
         Command::Sampler(args) => cmd::sampler::run(args),
         Command::Vsi(args) => cmd::vsi::run(args),
         Command::Pid(args) => cmd::pid::run(args),
+        Command::Sonar(args) => cmd::sonar::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

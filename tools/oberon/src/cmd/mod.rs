@@ -3,17 +3,18 @@
 pub mod client_args;
 pub mod gpf;
 pub mod hub;
+pub mod launch;
 pub mod log;
 pub mod logger;
 pub mod map;
+pub mod pid;
 pub mod play;
 pub mod publish;
-pub mod spy;
-pub mod status;
-pub mod launch;
-pub mod pid;
 pub mod sampler;
 pub mod sim;
+pub mod sonar;
+pub mod spy;
+pub mod status;
 pub mod vsi;
 
 use std::path::PathBuf;

@@ -67,6 +67,10 @@ struct Document {
     pid: oberon_pid::Settings,
     #[serde(default)]
     sonar: oberon_sonar::SonarConfig,
+    /// Read by `oberon gpf` itself; parsed here so a bad key fails at launch.
+    #[serde(default)]
+    #[allow(dead_code)]
+    gpf: crate::cmd::gpf::MissionGpf,
 }
 
 /// `[mission]`.

@@ -3,8 +3,9 @@
 //! first message):
 //! - LANDMARK_OBS: a heading event with the heading it carries, then the landmark;
 //! - HEADING: a heading event;
-//! - THRUSTER_CMD: moving events, as the `gpf` process decides them (|port| or
-//!   |starboard| above [`MOVING_THRESHOLD`], still [`SETTLE`] seconds after);
+//! - THRUSTER_CMD: moving events, as the `gpf` process decides them (the
+//!   surge demand |port + starboard| / 2 above [`MOVING_THRESHOLD`], still [`SETTLE`]
+//!   seconds after);
 //! - SIM_TRUTH and SIM_WORLD: truth, for the metrics only.
 //!
 //! Damaged parts of the log are skipped and counted (the reader reports them).
@@ -21,7 +22,7 @@ use oberon_protocol::payloads::{
 use oberon_protocol::{codec, HeaderRef, Payload, Topic};
 
 /// Thruster demand above which the vehicle moves (the process's default).
-pub const MOVING_THRESHOLD: f64 = 0.02;
+pub const MOVING_THRESHOLD: f64 = 0.05;
 /// Seconds after the last moving command until the vehicle counts as still.
 pub const SETTLE: f64 = 2.0;
 
@@ -100,7 +101,7 @@ pub fn read_log(path: &Path) -> anyhow::Result<(Vec<Event>, LogNotes)> {
             "THRUSTER_CMD" => Some(
                 decode::<ThrusterCmd>(&THRUSTER_CMD, &h, payload)
                     .map(|c| {
-                        let active = c.port.abs().max(c.starboard.abs()) > MOVING_THRESHOLD;
+                        let active = (0.5 * (c.port + c.starboard)).abs() > MOVING_THRESHOLD;
                         if active {
                             last_active = t;
                             if !moving {
