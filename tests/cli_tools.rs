@@ -118,7 +118,7 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
         "--hub",
         &hub.addr,
         "PID_SETPOINT",
-        "heading=1.5708",
+        "heading=1.25",
         "mode=helm",
     ]);
     assert!(
@@ -130,7 +130,7 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
         .await
         .expect("open")
         .expect("typed");
-    assert_eq!(typed.value.heading, Some(1.5708));
+    assert_eq!(typed.value.heading, Some(1.25));
     assert_eq!(typed.value.mode, Some(PidMode::Helm));
 
     let unknown = oberon(&["pub", "--hub", &hub.addr, "PID_NOTE", "text=hello", "n=3"]);
@@ -150,7 +150,7 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
     .expect("spy output");
     assert_eq!(lines.len(), 2, "{lines:?}");
     assert_eq!(lines[0]["name"], "PID_SETPOINT");
-    assert_eq!(lines[0]["payload"]["heading"], 1.5708);
+    assert_eq!(lines[0]["payload"]["heading"], 1.25);
     assert_eq!(lines[0]["payload"]["mode"], "helm");
     assert_eq!(lines[1]["name"], "PID_NOTE");
     assert_eq!(lines[1]["payload"]["fields"]["text"], "hello");

@@ -138,11 +138,11 @@ mod tests {
     #[test]
     fn missing_or_malformed_field_is_named() {
         let e = encode_payload("HEADING", &pairs(&["heading=1"]))
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string();
         assert!(e.contains("sigma"), "{e}");
         let e = encode_payload("HEADING", &pairs(&["heading=abc", "sigma=0"]))
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string();
         assert!(e.contains("HEADING"), "{e}");
         assert!(parse_fields(&["novalue".into()]).is_err());
