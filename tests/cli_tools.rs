@@ -245,10 +245,13 @@ fn bench_json_reports_every_pattern_for_every_transport() {
         let fanout = of("fanout");
         assert_eq!(fanout.len(), 1);
         assert!(fanout[0]["deliveries_per_s"].as_f64().expect("rate") > 0.0);
-        // Backpressure and big receive queues: nothing is lost on the hub.
-        if transport != "zenoh" {
-            assert_eq!(throughput[0]["lost"], 0);
-            assert_eq!(fanout[0]["lost"], 0);
+        // Through one hub, backpressure and big receive queues lose nothing.
+        // Across zenoh (bridge, comms) no such guarantee is made: the count
+        // is reported, not asserted.
+        if transport == "hub" {
+            assert_eq!(throughput[0]["lost"], 0, "hub throughput lost messages");
+            assert_eq!(fanout[0]["lost"], 0, "hub fan-out lost messages");
         }
+        assert!(throughput[0]["lost"].as_u64().is_some(), "{transport}: lost is counted");
     }
 }
