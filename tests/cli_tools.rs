@@ -252,6 +252,9 @@ fn bench_json_reports_every_pattern_for_every_transport() {
             assert_eq!(throughput[0]["lost"], 0, "hub throughput lost messages");
             assert_eq!(fanout[0]["lost"], 0, "hub fan-out lost messages");
         }
-        assert!(throughput[0]["lost"].as_u64().is_some(), "{transport}: lost is counted");
+        assert!(
+            throughput[0]["lost"].as_u64().is_some(),
+            "{transport}: lost is counted"
+        );
     }
 }

@@ -61,7 +61,7 @@ impl Default for HubConfig {
 
 #[derive(Debug, thiserror::Error)]
 pub enum HubError {
-    #[error("commhub: cannot listen on {addr}: {source}")]
+    #[error("commhub: cannot listen on {addr}")]
     Bind {
         addr: String,
         #[source]

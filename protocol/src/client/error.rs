@@ -6,7 +6,7 @@ use crate::control::RefuseReason;
 /// Joining the hub failed.
 #[derive(Debug, thiserror::Error)]
 pub enum ConnectError {
-    #[error("{name}: cannot reach the hub at {hub}: {source}")]
+    #[error("{name}: cannot reach the hub at {hub}")]
     Io {
         name: String,
         hub: String,
@@ -41,7 +41,7 @@ pub enum ConnectError {
 pub enum PublishError {
     #[error("{process}: cannot send {name}: the connection is closed")]
     Closed { process: String, name: String },
-    #[error("{process}: cannot encode {name}: {source}")]
+    #[error("{process}: cannot encode {name}")]
     Encode {
         process: String,
         name: String,

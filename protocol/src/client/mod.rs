@@ -466,7 +466,10 @@ async fn supervise(inner: Arc<Inner>, first: tokio::net::TcpStream) {
                     return;
                 }
                 Err(e) => {
-                    tracing::debug!(process = %inner.opts.name, "reconnect failed: {e}");
+                    let cause = std::error::Error::source(&e)
+                        .map(|c| format!(": {c}"))
+                        .unwrap_or_default();
+                    tracing::debug!(process = %inner.opts.name, "reconnect failed: {e}{cause}");
                     delay = link::next_backoff(delay, inner.opts.backoff_max);
                 }
             }
