@@ -283,3 +283,33 @@ fn bad_missions_name_file_line_and_key() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn only_starts_one_groups_share_of_the_mission() {
+    // The pool trial's processes are in groups "vehicle" and "logging".
+    let logs = std::env::temp_dir().join(format!("oberon-suite-only-{}", std::process::id()));
+    let logs_arg = logs.display().to_string();
+    let mut l = Launch::start(&[
+        "--only",
+        "logging",
+        "--duration",
+        "2",
+        "--log-dir",
+        &logs_arg,
+    ]);
+    let status = l.wait_exit(Duration::from_secs(60));
+    let out = l.stdout_text();
+    assert!(status.success(), "{}", l.dump());
+    assert!(out.lines().any(|line| line.starts_with("logger")), "{out}");
+    for vehicle in ["sim", "sampler", "pid", "sonar", "gpf"] {
+        assert!(
+            !out.lines().any(|line| line.starts_with(vehicle)),
+            "{vehicle} belongs to another machine:\n{out}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&logs);
+
+    let mut bad = Launch::start(&["--only", "nowhere"]);
+    assert!(!bad.wait_exit(Duration::from_secs(30)).success());
+    assert!(bad.dump().contains("no process"), "{}", bad.dump());
+}

@@ -37,11 +37,27 @@ pub struct LaunchArgs {
     /// the hub and, as OBERON_TOKEN_FILE, to every child.
     #[arg(long, env = "OBERON_TOKEN_FILE")]
     pub token_file: Option<PathBuf>,
+    /// Start only the processes of this group (one machine's share of a
+    /// mission); the hub always starts.
+    #[arg(long)]
+    pub only: Option<String>,
 }
 
 pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("launch");
-    let mission = mission::load(args.mission.as_deref())?;
+    let mut mission = mission::load(args.mission.as_deref())?;
+    if let Some(group) = &args.only {
+        let in_group = |p: &mission::ProcessSpec| p.group.as_deref() == Some(group.as_str());
+        anyhow::ensure!(
+            mission.processes.iter().any(in_group),
+            "--only {group}: no process of {} is in group {group:?}",
+            mission.origin
+        );
+        // Processes of other groups run on other machines: keep them out.
+        for p in mission.processes.iter_mut().filter(|p| !in_group(p)) {
+            p.enabled = false;
+        }
+    }
     let mission_path = match &args.mission {
         Some(p) => Some(
             std::fs::canonicalize(p)
