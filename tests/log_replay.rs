@@ -11,7 +11,7 @@ use std::time::Duration;
 use common::{within, Hub, Proc};
 use oberon_logger::LogReader;
 use oberon_protocol::payloads::{
-    Depth, Heading, PrincipalReturn, DEPTH, HEADING, LOGGER_STATUS, PRINCIPAL_RETURN,
+    Depth, Heading, PrincipalReturn, DEPTH, HEADING, PRINCIPAL_RETURN,
 };
 use oberon_protocol::Comms;
 
@@ -68,24 +68,9 @@ fn read_log(path: &Path, sources: &[&str]) -> Vec<(u64, u64, Seen)> {
 /// Starts `oberon logger` and waits until it is subscribed (its first
 /// LOGGER_STATUS comes after its subscription is in place).
 async fn start_logger(hub: &Hub, dir: &Path, watch_name: &str) -> Proc {
-    let watcher = hub.client(watch_name).await;
-    let mut status = watcher.subscribe(&LOGGER_STATUS).from("logger");
-    status.ready().await;
     let dir = dir.to_str().expect("utf-8 path");
-    let proc = Proc::spawn(&[
-        "logger",
-        "--hub",
-        &hub.addr,
-        "--log-dir",
-        dir,
-        "--flush-interval",
-        "0.2",
-    ]);
-    within("the logger's first status", status.recv())
-        .await
-        .expect("status")
-        .expect("decodes");
-    proc
+    let args = ["--log-dir", dir, "--flush-interval", "0.2"];
+    common::start_logger(hub, watch_name, &args).await.proc
 }
 
 /// SIGTERM, then the file the logger printed.

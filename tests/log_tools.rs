@@ -9,10 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
-use common::{within, Hub, Proc, OBERON};
+use common::{within, Hub, OBERON};
 use oberon_logger::{LogReader, LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
-use oberon_protocol::payloads::{Heading, LoggerStatus, HEADING, LOGGER_STATUS};
+use oberon_protocol::payloads::{Heading, LoggerStatus, HEADING};
 use oberon_protocol::{HeaderRef, Payload, Topic};
 
 struct Scratch(PathBuf);
@@ -95,23 +95,19 @@ fn count(path: &Path) -> (usize, usize) {
 async fn sigkill_then_recovery_yields_every_frame_up_to_the_last_flush() {
     let scratch = Scratch::new("log-kill");
     let hub = Hub::start();
-    let watcher = hub.client("watcher").await;
-    let mut status = watcher.subscribe(&LOGGER_STATUS).from("logger");
-    status.ready().await;
     let dir = scratch.path("logs");
-    let mut logger = Proc::spawn(&[
-        "logger",
-        "--hub",
-        &hub.addr,
-        "--log-dir",
-        dir.to_str().expect("utf-8"),
-        "--flush-interval",
-        "0.2",
-    ]);
-    within("the logger's first status", status.recv())
-        .await
-        .expect("status")
-        .expect("decodes");
+    let started = common::start_logger(
+        &hub,
+        "watcher",
+        &[
+            "--log-dir",
+            dir.to_str().expect("utf-8"),
+            "--flush-interval",
+            "0.2",
+        ],
+    )
+    .await;
+    let (mut status, mut logger) = (started.status, started.proc);
     let sampler = hub.client("sampler").await;
     const N: u64 = 3000;
     for i in 0..N {
@@ -314,22 +310,18 @@ async fn a_full_disk_is_a_clear_error_on_the_bus_and_in_the_exit_status() {
     let fs = SmallFs::mount(&scratch.path("small"))
         .expect("cannot mount a 1 MiB tmpfs: this test needs root");
     let hub = Hub::start();
-    let watcher = hub.client("watcher").await;
-    let mut status = watcher.subscribe(&LOGGER_STATUS).from("logger");
-    status.ready().await;
-    let mut logger = Proc::spawn(&[
-        "logger",
-        "--hub",
-        &hub.addr,
-        "--log-dir",
-        fs.0.to_str().expect("utf-8"),
-        "--flush-interval",
-        "0.2",
-    ]);
-    within("the logger's first status", status.recv())
-        .await
-        .expect("status")
-        .expect("decodes");
+    let started = common::start_logger(
+        &hub,
+        "watcher",
+        &[
+            "--log-dir",
+            fs.0.to_str().expect("utf-8"),
+            "--flush-interval",
+            "0.2",
+        ],
+    )
+    .await;
+    let (mut status, mut logger) = (started.status, started.proc);
     let src = hub.client("blobs").await;
     // Incompressible 100 KB payloads: 3 MB overflow the 1 MiB file system.
     let mut lcg: u64 = 99;
@@ -577,27 +569,23 @@ async fn rotation_closes_each_file_cleanly_with_the_mission() {
     let mission = scratch.path("trial.toml");
     std::fs::write(&mission, "# a mission\nduration = 3\n").expect("mission");
     let hub = Hub::start();
-    let watcher = hub.client("watcher").await;
-    let mut status = watcher.subscribe(&LOGGER_STATUS).from("logger");
-    status.ready().await;
     let dir = scratch.path("logs");
-    let logger = Proc::spawn(&[
-        "logger",
-        "--hub",
-        &hub.addr,
-        "--log-dir",
-        dir.to_str().expect("utf-8"),
-        "--mission",
-        mission.to_str().expect("utf-8"),
-        "--rotate-after",
-        "0.5",
-        "--flush-interval",
-        "0.1",
-    ]);
-    within("the logger's first status", status.recv())
-        .await
-        .expect("status")
-        .expect("decodes");
+    let started = common::start_logger(
+        &hub,
+        "watcher",
+        &[
+            "--log-dir",
+            dir.to_str().expect("utf-8"),
+            "--mission",
+            mission.to_str().expect("utf-8"),
+            "--rotate-after",
+            "0.5",
+            "--flush-interval",
+            "0.1",
+        ],
+    )
+    .await;
+    let logger = started.proc;
     let sampler = hub.client("sampler").await;
     for i in 0..160u32 {
         sampler

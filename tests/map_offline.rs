@@ -465,9 +465,9 @@ fn a_damaged_mcap_log_is_an_error_naming_the_file() {
 /// and SIM_WORLD from it and maps the targets.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn map_run_reads_a_log_written_by_the_logger() {
-    use common::{within, Hub, Proc};
+    use common::{within, Hub};
     use oberon_protocol::payloads::{
-        LandmarkObs, LoggerStatus, SimWorld, WorldLandmark, LANDMARK_OBS, LOGGER_STATUS, SIM_WORLD,
+        LandmarkObs, LoggerStatus, SimWorld, WorldLandmark, LANDMARK_OBS, SIM_WORLD,
     };
     const TARGETS: [(u32, f64, f64); 4] = [
         (1, 12.0, 4.0),
@@ -477,23 +477,19 @@ async fn map_run_reads_a_log_written_by_the_logger() {
     ];
     let s = Scratch::new("log");
     let hub = Hub::start();
-    let watcher = hub.client("watcher").await;
-    let mut status = watcher.subscribe(&LOGGER_STATUS).from("logger");
-    status.ready().await;
     let dir = s.path("logs");
-    let mut logger = Proc::spawn(&[
-        "logger",
-        "--hub",
-        &hub.addr,
-        "--log-dir",
-        dir.to_str().expect("utf-8"),
-        "--flush-interval",
-        "0.2",
-    ]);
-    within("the logger's first status", status.recv())
-        .await
-        .expect("status")
-        .expect("decodes");
+    let started = common::start_logger(
+        &hub,
+        "watcher",
+        &[
+            "--log-dir",
+            dir.to_str().expect("utf-8"),
+            "--flush-interval",
+            "0.2",
+        ],
+    )
+    .await;
+    let (mut status, mut logger) = (started.status, started.proc);
     let sim = hub.client("sim").await;
     let sonar = hub.client("sonar").await;
     let world = SimWorld {

@@ -8,7 +8,6 @@ use std::time::Duration;
 
 use common::{free_port, within, Hub};
 use oberon_protocol::payloads::{Heading, VsiQuery, HEADING, HUB_PROCESS_JOINED, VSI_QUERY};
-use oberon_protocol::{Comms, Subscription};
 
 fn heading(h: f64) -> Heading {
     Heading {
@@ -37,28 +36,6 @@ fn bridged_hub(listen: Option<u16>, connect: &[u16]) -> Hub {
     Hub::start_with(&refs)
 }
 
-/// Publishes until the subscriber sees one: zenoh routes take a moment.
-async fn until_bridged(publisher: &Comms, sub: &mut Subscription<Heading>) {
-    within("the bridge to carry a message", async {
-        loop {
-            publisher
-                .publish(&HEADING, &heading(-1.0))
-                .await
-                .expect("pub");
-            if let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(200), sub.recv()).await
-            {
-                if m.expect("typed").value.heading == -1.0 {
-                    return;
-                }
-            }
-        }
-    })
-    .await;
-    // Let stragglers of the probe pass.
-    tokio::time::sleep(Duration::from_millis(300)).await;
-    while let Ok(Some(_)) = tokio::time::timeout(Duration::from_millis(50), sub.recv()).await {}
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_subscriber_on_one_hub_receives_a_publisher_on_another_with_filters_intact() {
     let port = free_port();
@@ -69,7 +46,7 @@ async fn a_subscriber_on_one_hub_receives_a_publisher_on_another_with_filters_in
     let pid = b.client("pid").await;
     let mut sub = pid.subscribe(&HEADING).from("sampler");
     sub.ready().await;
-    until_bridged(&sampler, &mut sub).await;
+    common::until_heard(&sampler, &mut sub).await;
     other.publish(&HEADING, &heading(99.0)).await.expect("pub");
     for i in 0..50 {
         sampler
@@ -177,7 +154,7 @@ async fn three_hubs_deliver_once_and_never_loop() {
         subs.push((client, sub));
     }
     for (_, sub) in subs.iter_mut().skip(1) {
-        until_bridged(&publisher, sub).await;
+        common::until_heard(&publisher, sub).await;
     }
     // Every probe reached every receiver: drain them all.
     tokio::time::sleep(Duration::from_millis(300)).await;
@@ -239,7 +216,7 @@ async fn the_bridge_recovers_when_a_hub_is_killed_and_restarted() {
     let pid = b.client("pid").await;
     let mut sub = pid.subscribe(&HEADING).from("sampler");
     sub.ready().await;
-    until_bridged(&sampler, &mut sub).await;
+    common::until_heard(&sampler, &mut sub).await;
     b.proc.kill9();
     within("pid notices", async {
         while pid.is_connected() {
@@ -249,7 +226,7 @@ async fn the_bridge_recovers_when_a_hub_is_killed_and_restarted() {
     .await;
     b = start_b();
     assert!(pid.wait_connected(common::WAIT).await);
-    until_bridged(&sampler, &mut sub).await;
+    common::until_heard(&sampler, &mut sub).await;
     sampler
         .publish(&HEADING, &heading(42.0))
         .await

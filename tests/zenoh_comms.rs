@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use common::{free_port, within, Hub};
 use oberon_protocol::payloads::{Heading, VsiQuery, HEADING, HUB_PROCESS_JOINED, VSI_QUERY};
-use oberon_protocol::{Comms, ConnectError, Options, RefuseReason, Subscription, ZenohOptions};
+use oberon_protocol::{Comms, ConnectError, Options, RefuseReason, ZenohOptions};
 
 fn heading(h: f64) -> Heading {
     Heading {
@@ -23,26 +23,6 @@ fn zopts(name: &str, listen: Option<&str>, connect: Option<&str>) -> Options {
     Options::new(name, "unused").zenoh(z)
 }
 
-async fn until_heard(publisher: &Comms, sub: &mut Subscription<Heading>) {
-    within("zenoh routes", async {
-        loop {
-            publisher
-                .publish(&HEADING, &heading(-1.0))
-                .await
-                .expect("pub");
-            if let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(200), sub.recv()).await
-            {
-                if m.expect("typed").value.heading == -1.0 {
-                    break;
-                }
-            }
-        }
-    })
-    .await;
-    tokio::time::sleep(Duration::from_millis(300)).await;
-    while let Ok(Some(_)) = tokio::time::timeout(Duration::from_millis(50), sub.recv()).await {}
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn two_processes_on_zenoh_alone_publish_filter_and_send_point_to_point() {
     let endpoint = format!("tcp/127.0.0.1:{}", free_port());
@@ -56,7 +36,7 @@ async fn two_processes_on_zenoh_alone_publish_filter_and_send_point_to_point() {
     headings.ready().await;
     let mut others = pid.subscribe(&HEADING).from("sonar");
     others.ready().await;
-    until_heard(&sampler, &mut headings).await;
+    common::until_heard(&sampler, &mut headings).await;
     for i in 0..20 {
         sampler
             .publish(&HEADING, &heading(i as f64))
@@ -129,7 +109,7 @@ async fn a_zenoh_process_and_a_tcp_process_meet_through_a_bridged_hub() {
     let sampler = hub.client("sampler").await;
     let mut heard = remote.subscribe(&HEADING).from("sampler");
     heard.ready().await;
-    until_heard(&sampler, &mut heard).await;
+    common::until_heard(&sampler, &mut heard).await;
     sampler.publish(&HEADING, &heading(7.0)).await.expect("pub");
     assert_eq!(
         within("tcp to zenoh", heard.recv())
@@ -160,7 +140,7 @@ async fn a_zenoh_process_and_a_tcp_process_meet_through_a_bridged_hub() {
     // zenoh -> TCP.
     let mut back = sampler.subscribe(&HEADING).from("base-station");
     back.ready().await;
-    until_heard(&remote, &mut back).await;
+    common::until_heard(&remote, &mut back).await;
     remote.publish(&HEADING, &heading(8.0)).await.expect("pub");
     assert_eq!(
         within("zenoh to tcp", back.recv())

@@ -130,3 +130,59 @@ pub fn python_with(module: &str, package: &str) {
         "cannot install {package} for python3"
     );
 }
+
+/// A real `oberon logger` on `hub` with its LOGGER_STATUS stream, started
+/// once its first status has arrived (so it is subscribed and writing).
+pub struct LoggerUnderTest {
+    pub proc: Proc,
+    pub status: oberon_protocol::Subscription<oberon_protocol::payloads::LoggerStatus>,
+    _watcher: Comms,
+}
+
+/// Starts `oberon logger --hub ADDR ARGS...` and waits for its first status.
+pub async fn start_logger(hub: &Hub, watcher_name: &str, args: &[&str]) -> LoggerUnderTest {
+    let watcher = hub.client(watcher_name).await;
+    let mut status = watcher
+        .subscribe(&oberon_protocol::payloads::LOGGER_STATUS)
+        .from("logger");
+    status.ready().await;
+    let mut full = vec!["logger", "--hub", hub.addr.as_str()];
+    full.extend_from_slice(args);
+    let proc = Proc::spawn(&full);
+    within("the logger's first status", status.recv())
+        .await
+        .expect("status")
+        .expect("decodes");
+    LoggerUnderTest {
+        proc,
+        status,
+        _watcher: watcher,
+    }
+}
+
+/// Publishes a probe HEADING (heading -1) until `sub` hears one, then lets
+/// the probe's stragglers pass: zenoh routes take a moment to form.
+pub async fn until_heard(
+    publisher: &Comms,
+    sub: &mut oberon_protocol::Subscription<oberon_protocol::payloads::Heading>,
+) {
+    use oberon_protocol::payloads::{Heading, HEADING};
+    let probe = Heading {
+        heading: -1.0,
+        sigma: 0.0,
+    };
+    within("a route to carry the probe", async {
+        loop {
+            publisher.publish(&HEADING, &probe).await.expect("pub");
+            if let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(200), sub.recv()).await
+            {
+                if m.expect("typed").value.heading == -1.0 {
+                    return;
+                }
+            }
+        }
+    })
+    .await;
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    while let Ok(Some(_)) = tokio::time::timeout(Duration::from_millis(50), sub.recv()).await {}
+}
