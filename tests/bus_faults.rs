@@ -7,14 +7,13 @@ use std::time::Duration;
 
 use bytes::BytesMut;
 use common::{free_port, within, Hub, Proc};
+use oberon_client::{Comms, CommsEvent, ConnectError, Options};
 use oberon_protocol::control::{encode_hello_with_version, Hello, HelloReply};
 use oberon_protocol::frame::split_frame;
 use oberon_protocol::payloads::{
     Heading, HubProcessLeft, HubStatus, HEADING, HUB_PROCESS_JOINED, HUB_PROCESS_LEFT, HUB_STATUS,
 };
-use oberon_protocol::{
-    Comms, CommsEvent, ConnectError, HeaderRef, Options, Overflow, Payload, RefuseReason,
-};
+use oberon_protocol::{HeaderRef, Overflow, Payload, RefuseReason};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
 
@@ -53,7 +52,7 @@ async fn raw_client(addr: &str, hello_frame: BytesMut) -> (TcpStream, HelloReply
 }
 
 async fn next_left(
-    sub: &mut oberon_protocol::Subscription<HubProcessLeft>,
+    sub: &mut oberon_client::Subscription<HubProcessLeft>,
     name: &str,
 ) -> HubProcessLeft {
     within("HUB_PROCESS_LEFT", async {

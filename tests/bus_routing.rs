@@ -7,8 +7,9 @@ use std::collections::BTreeSet;
 use std::time::Duration;
 
 use common::{within, Hub};
+use oberon_client::{CommsEvent, RecvError};
 use oberon_protocol::payloads::{Depth, Heading, VsiQuery, DEPTH, HEADING, VSI_QUERY};
-use oberon_protocol::{CommsEvent, Payload, RecvError};
+use oberon_protocol::Payload;
 
 fn heading(h: f64) -> Heading {
     Heading {
@@ -185,7 +186,7 @@ async fn order_is_fifo_per_source_and_receiver_under_a_flood() {
     let publisher = hub.client("sampler").await;
     // A receiver that wants everything asks for a queue that holds a burst
     // (as the logger does); a smaller one would see counted drops instead.
-    let receiver = oberon_protocol::Comms::connect(hub.opts("logger").queue(1 << 20, 1 << 30))
+    let receiver = oberon_client::Comms::connect(hub.opts("logger").queue(1 << 20, 1 << 30))
         .await
         .expect("connect");
     let mut sub = receiver.subscribe(&HEADING).from("sampler");

@@ -101,7 +101,7 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
     pid_in.ready().await;
     within("spy joins", async {
         loop {
-            let s = oberon_protocol::client::Comms::connect(hub.opts("probe"))
+            let s = oberon_client::Comms::connect(hub.opts("probe"))
                 .await
                 .expect("probe");
             drop(s);

@@ -9,11 +9,11 @@ use std::process::Command;
 use std::time::Duration;
 
 use common::{within, Hub, Proc};
-use oberon_logger::LogReader;
+use oberon_client::Comms;
+use oberon_logfile::LogReader;
 use oberon_protocol::payloads::{
     Depth, Heading, PrincipalReturn, DEPTH, HEADING, PRINCIPAL_RETURN,
 };
-use oberon_protocol::Comms;
 
 /// A scratch directory removed when the test ends.
 struct Scratch(PathBuf);

@@ -10,7 +10,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
 use common::{within, Hub, OBERON};
-use oberon_logger::{LogReader, LogWriter, WriterOptions};
+use oberon_logfile::{LogReader, LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::payloads::{Heading, LoggerStatus, HEADING};
 use oberon_protocol::{HeaderRef, Payload, Topic};
@@ -200,7 +200,7 @@ async fn sigkill_then_recovery_yields_every_frame_up_to_the_last_flush() {
         "recover failed: {}",
         text(&out.stderr)
     );
-    let recovered = oberon_logger::recover::default_output(&file);
+    let recovered = oberon_logfile::recover::default_output(&file);
     // The recovered file is a clean log: summary, index, every frame in order.
     let info = oberon(&["log", "info", recovered.to_str().expect("utf-8"), "--json"]);
     assert!(info.status.success(), "{}", text(&info.stderr));

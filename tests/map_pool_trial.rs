@@ -22,8 +22,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{MapAbsolute, MapFilter, MAP_ABSOLUTE};
-use oberon_protocol::{Comms, Options};
 use serde_json::Value;
 use suite_support::{mission, Launch, OBERON};
 

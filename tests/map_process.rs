@@ -284,9 +284,7 @@ async fn thruster_commands_make_the_amf_add_process_noise() {
         }
     };
     // the latest AMF pose received so far
-    async fn amf_pose(
-        pose: &mut oberon_protocol::Subscription<VehiclePose>,
-    ) -> Option<VehiclePose> {
+    async fn amf_pose(pose: &mut oberon_client::Subscription<VehiclePose>) -> Option<VehiclePose> {
         let mut last = None;
         while let Ok(Some(m)) = tokio::time::timeout(Duration::from_millis(5), pose.recv()).await {
             let m = m.expect("VEHICLE_POSE");

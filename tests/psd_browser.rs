@@ -14,8 +14,8 @@ mod suite_support;
 use std::f64::consts::FRAC_PI_2;
 use std::time::Duration;
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{PidMode, PID_SETPOINT, PID_STATUS};
-use oberon_protocol::{Comms, Options};
 use psd_support::{base64_decode, Cdp, Chromium, PsdUrl};
 use suite_support::{mission, Launch};
 

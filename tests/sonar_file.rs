@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use common::{Hub, Proc};
+use oberon_client::{Comms, Options, Subscription};
 use oberon_protocol::payloads::{LandmarkObs, SonarPing, LANDMARK_OBS, SONAR_PING};
-use oberon_protocol::{Comms, Options, Subscription};
 use oberon_sonar::head_command::HeadCommand;
 use oberon_sonar::head_sim::HeadSim;
 use oberon_sonar::imagenex::{ReturnData, ReturnKind};

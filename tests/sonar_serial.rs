@@ -13,10 +13,10 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use common::{Hub, Proc};
+use oberon_client::{Comms, Options, Subscription};
 use oberon_protocol::payloads::{
     Heading, LandmarkObs, SonarPing, HEADING, LANDMARK_OBS, SONAR_PING,
 };
-use oberon_protocol::{Comms, Options, Subscription};
 use oberon_sonar::head_sim::HeadSim;
 use oberon_sonar::seanet::rad_to_bearing_units;
 use oberon_sonar::{Pose, SynthConfig, Target, World};

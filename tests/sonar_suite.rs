@@ -10,10 +10,10 @@ mod suite_support;
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{
     LandmarkObs, SimTruth, SimWorld, LANDMARK_OBS, SIM_TRUTH, SIM_WORLD, SONAR_PING,
 };
-use oberon_protocol::{Comms, Options};
 use oberon_sonar::synth::wall_hit;
 use oberon_sonar::{Pose, SonarConfig, World};
 use suite_support::{mission, Launch};

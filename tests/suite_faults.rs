@@ -6,8 +6,8 @@ mod suite_support;
 
 use std::time::{Duration, Instant};
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{HEADING, PID_STATUS};
-use oberon_protocol::{Comms, Options};
 use suite_support::{kill, mission, proc_stat, still_running, Launch};
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -7,8 +7,8 @@ mod suite_support;
 
 use std::time::Duration;
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{DEPTH, HEADING, HUB_STATUS, SIM_WORLD};
-use oberon_protocol::{Comms, Options};
 use suite_support::{mission, proc_stat, still_running, Launch, OBERON};
 
 async fn observer(hub: &str, name: &str) -> Comms {

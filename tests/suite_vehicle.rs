@@ -6,8 +6,8 @@ mod suite_support;
 
 use std::time::Duration;
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{PidMode, PidSetpoint, PID_SETPOINT, PID_STATUS, SIM_TRUTH};
-use oberon_protocol::{Comms, Options};
 use suite_support::{mission, Launch};
 
 /// The first two waypoints of missions/test-fast.toml, and its depth.

@@ -116,7 +116,7 @@ async fn point_to_point_crosses_the_bridge_both_ways() {
     // And back, to a process that lives only on hub A.
     within("pid announced on hub B", async {
         loop {
-            let status = oberon_protocol::Comms::connect(b.opts("probe"))
+            let status = oberon_client::Comms::connect(b.opts("probe"))
                 .await
                 .expect("probe");
             drop(status);

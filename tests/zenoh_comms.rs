@@ -6,8 +6,9 @@ mod common;
 use std::time::Duration;
 
 use common::{free_port, within, Hub};
+use oberon_client::{Comms, ConnectError, Options, ZenohOptions};
 use oberon_protocol::payloads::{Heading, VsiQuery, HEADING, HUB_PROCESS_JOINED, VSI_QUERY};
-use oberon_protocol::{Comms, ConnectError, Options, RefuseReason, ZenohOptions};
+use oberon_protocol::RefuseReason;
 
 fn heading(h: f64) -> Heading {
     Heading {

@@ -13,8 +13,8 @@ use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use common::free_port;
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::HEADING;
-use oberon_protocol::{Comms, Options};
 use zenoh_support::{make_ca, make_leaf, Lines, TempDir};
 
 /// A launcher, stopped by SIGTERM (or killed) when dropped.

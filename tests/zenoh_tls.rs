@@ -11,8 +11,8 @@ use std::path::Path;
 use std::time::Duration;
 
 use common::{free_port, within, Hub};
+use oberon_client::{Comms, Options, ZenohAuth, ZenohOptions, ZenohTls};
 use oberon_protocol::payloads::{Heading, HEADING};
-use oberon_protocol::{Comms, Options, ZenohAuth, ZenohOptions, ZenohTls};
 use zenoh_support::{make_ca, make_leaf, Lines, TempDir};
 
 fn heading(h: f64) -> Heading {
@@ -87,7 +87,7 @@ const REFUSED: &str = "no zenoh peer reached";
 /// no peer; checks meanwhile that nothing of `source` reached `sub`.
 async fn nothing_crosses(
     publisher: &Comms,
-    sub: &mut oberon_protocol::Subscription<Heading>,
+    sub: &mut oberon_client::Subscription<Heading>,
     refused_log: &Lines,
 ) {
     let source = publisher.name().to_owned();

@@ -4,8 +4,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oberon_logger::index::read_index;
-use oberon_logger::LogReader;
+use oberon_logfile::index::read_index;
+use oberon_logfile::LogReader;
 
 fuzz_target!(|data: &[u8]| {
     let mut with_magic = mcap::MAGIC.to_vec();

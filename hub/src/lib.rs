@@ -7,8 +7,11 @@
 //! and forwards frame bytes unchanged. It must not decode payloads.
 
 pub mod bridge;
+mod events;
 mod fasthash;
-#[doc(hidden)]
+/// The criterion bench's driver of the real router; not part of the
+/// hub's API (enabled by the `bench-harness` feature the bench asks for).
+#[cfg(any(test, feature = "bench-harness"))]
 pub mod harness;
 mod link;
 mod queue;
@@ -48,7 +51,7 @@ pub struct HubConfig {
 impl Default for HubConfig {
     fn default() -> HubConfig {
         HubConfig {
-            listen: oberon_protocol::DEFAULT_HUB.to_owned(),
+            listen: oberon_client::DEFAULT_HUB.to_owned(),
             token: None,
             max_frame: DEFAULT_MAX_FRAME,
             ping_timeout: Duration::from_secs(5),
@@ -128,7 +131,7 @@ impl Hub {
                 oberon_protocol::Overflow::DropOldest,
             ));
             let (commands_tx, commands_rx) = mpsc::unbounded_channel();
-            bridge_end = Some(router::BridgeEnd {
+            bridge_end = Some(events::BridgeEnd {
                 queue: queue.clone(),
                 commands: commands_tx,
             });

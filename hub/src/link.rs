@@ -5,17 +5,18 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bytes::BytesMut;
+use oberon_client::net::write_all_shared;
+use oberon_client::reader::{FrameReader, ReadError};
 use oberon_protocol::control::{Control, HandshakeError, Hello, HelloReply, RefuseReason};
-use oberon_protocol::frame::{split_frame, Frame};
+use oberon_protocol::frame::Frame;
 use oberon_protocol::names::{is_process_name, HUB_SOURCE};
-use oberon_protocol::net::write_all_shared;
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::io::AsyncWriteExt;
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
 use tokio::sync::{mpsc, oneshot};
 
+use crate::events::Event;
 use crate::queue::{Batch, LinkQueue};
-use crate::router::Event;
 use crate::table::LinkId;
 use crate::HubConfig;
 
@@ -33,14 +34,9 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
     if let Err(e) = stream.set_nodelay(true) {
         tracing::warn!(%address, "cannot set TCP_NODELAY: {e}");
     }
-    let (mut read_half, mut write_half) = stream.into_split();
-    let mut buf = BytesMut::with_capacity(64 * 1024);
-    let hello = match tokio::time::timeout(
-        HANDSHAKE_TIMEOUT,
-        read_hello(&mut read_half, &mut buf, &config),
-    )
-    .await
-    {
+    let (read_half, mut write_half) = stream.into_split();
+    let mut reader = FrameReader::new(read_half, config.max_frame);
+    let hello = match tokio::time::timeout(HANDSHAKE_TIMEOUT, read_hello(&mut reader)).await {
         Ok(Ok(hello)) => hello,
         Ok(Err((reason, message))) => {
             tracing::warn!(%address, "refused: {message}");
@@ -95,7 +91,7 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
         Ok(()) => {
             queue.attach(write_half.clone());
             tokio::select! {
-                r = read_loop(link, read_half, buf, &config, &events) => r,
+                r = read_loop(link, reader, &config, &events) => r,
                 r = write_loop(&queue, &write_half) => (r, false),
             }
         }
@@ -123,27 +119,17 @@ async fn refuse(write_half: &mut OwnedWriteHalf, reason: RefuseReason, message: 
 
 type Refusal = (RefuseReason, String);
 
-async fn read_hello(
-    read_half: &mut OwnedReadHalf,
-    buf: &mut BytesMut,
-    config: &HubConfig,
-) -> Result<Hello, Refusal> {
-    let frame = loop {
-        match split_frame(buf, config.max_frame) {
-            Ok(Some(frame)) => break frame,
-            Ok(None) => {}
-            Err(e) => return Err((RefuseReason::BadHello, format!("bad hello frame: {e}"))),
+async fn read_hello(reader: &mut FrameReader<OwnedReadHalf>) -> Result<Hello, Refusal> {
+    // The caller bounds the whole handshake by HANDSHAKE_TIMEOUT.
+    let frame = match reader.read_frame(HANDSHAKE_TIMEOUT).await {
+        Ok(frame) => frame,
+        Err(ReadError::Closed) => {
+            return Err((RefuseReason::BadHello, "closed before hello".into()))
         }
-        match read_half.read_buf(buf).await {
-            Ok(0) => return Err((RefuseReason::BadHello, "closed before hello".into())),
-            Ok(_) => {}
-            Err(e) => {
-                return Err((
-                    RefuseReason::BadHello,
-                    format!("read failed before hello: {e}"),
-                ))
-            }
+        Err(e @ ReadError::Frame(_)) => {
+            return Err((RefuseReason::BadHello, format!("bad hello frame: {e}")))
         }
+        Err(e) => return Err((RefuseReason::BadHello, format!("before hello: {e}"))),
     };
     Hello::decode(&frame).map_err(|e| match e {
         HandshakeError::Version { peer, ours } => (
@@ -194,8 +180,7 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 /// whether it was a protocol error.
 async fn read_loop(
     link: LinkId,
-    mut read_half: OwnedReadHalf,
-    mut buf: BytesMut,
+    mut reader: FrameReader<OwnedReadHalf>,
     config: &HubConfig,
     events: &mpsc::Sender<Event>,
 ) -> (String, bool) {
@@ -203,7 +188,7 @@ async fn read_loop(
         let mut frames: Vec<Frame> = Vec::new();
         let mut violation = None;
         loop {
-            match split_frame(&mut buf, config.max_frame) {
+            match reader.next_buffered() {
                 Ok(Some(frame)) => frames.push(frame),
                 Ok(None) => break,
                 Err(e) => {
@@ -218,22 +203,16 @@ async fn read_loop(
         if let Some(reason) = violation {
             return (reason, true);
         }
-        if buf.capacity() - buf.len() < 4096 {
-            buf.reserve(64 * 1024);
-        }
-        match tokio::time::timeout(config.ping_timeout, read_half.read_buf(&mut buf)).await {
-            Ok(Ok(0)) => return ("closed by peer".into(), false),
-            Ok(Ok(_)) => {}
-            Ok(Err(e)) => return (format!("read failed: {e}"), false),
-            Err(_) => {
+        match reader.fill(config.ping_timeout).await {
+            Ok(()) => {}
+            Err(ReadError::Closed) => return ("closed by peer".into(), false),
+            Err(ReadError::Idle(t)) => {
                 return (
-                    format!(
-                        "no frame for {:.1} s (ping timeout)",
-                        config.ping_timeout.as_secs_f64()
-                    ),
+                    format!("no frame for {:.1} s (ping timeout)", t.as_secs_f64()),
                     false,
                 )
             }
+            Err(e) => return (e.to_string(), false),
         }
     }
 }

@@ -16,48 +16,13 @@ use oberon_protocol::payloads::{
     HUB_PROCESS_JOINED, HUB_PROCESS_LEFT, HUB_STATUS,
 };
 use oberon_protocol::{now_ns, HeaderRef, Payload, Topic};
-use tokio::sync::{mpsc, oneshot};
+use tokio::sync::mpsc;
 
-use crate::bridge::{BridgeCommand, BRIDGE_LINK};
+use crate::events::{BridgeCommand, BridgeEnd, Event, BRIDGE_LINK};
 use crate::fasthash::FastMap;
 use crate::queue::LinkQueue;
 use crate::status::{Counters, RateWindow};
 use crate::table::{Filter, LinkId, RoutingTable};
-
-/// What link tasks tell the router.
-#[derive(Debug)]
-pub(crate) enum Event {
-    Join {
-        hello: Hello,
-        address: String,
-        queue: Arc<LinkQueue>,
-        reply: oneshot::Sender<Result<LinkId, (RefuseReason, String)>>,
-    },
-    Frames {
-        link: LinkId,
-        frames: Vec<Frame>,
-    },
-    Leave {
-        link: LinkId,
-        reason: String,
-        /// A protocol error, kept in the status window's incidents.
-        incident: bool,
-    },
-    /// The zenoh bridge saw a process appear or go on the zenoh side.
-    RemoteJoined {
-        name: String,
-    },
-    RemoteLeft {
-        name: String,
-    },
-}
-
-/// The router's end of the zenoh bridge.
-#[derive(Debug)]
-pub(crate) struct BridgeEnd {
-    pub queue: Arc<LinkQueue>,
-    pub commands: mpsc::UnboundedSender<BridgeCommand>,
-}
 
 #[derive(Debug)]
 struct LinkState {
@@ -215,6 +180,7 @@ impl Router {
         }
     }
 
+    #[cfg(any(test, feature = "bench-harness"))]
     pub(crate) fn join_for_harness(
         &mut self,
         hello: Hello,
@@ -224,6 +190,7 @@ impl Router {
         self.join(hello, address, queue)
     }
 
+    #[cfg(any(test, feature = "bench-harness"))]
     pub(crate) fn frames_for_harness(&mut self, link: LinkId, frames: Vec<Frame>) {
         self.handle(Event::Frames { link, frames });
     }

@@ -6,7 +6,7 @@ use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
-use oberon_protocol::{Comms, Options};
+use oberon_client::{Comms, Options};
 
 pub const OBERON: &str = env!("CARGO_BIN_EXE_oberon");
 
@@ -168,7 +168,7 @@ pub fn debian_tool(tool: &str, packages: &[&str]) {
 /// once its first status has arrived (so it is subscribed and writing).
 pub struct LoggerUnderTest {
     pub proc: Proc,
-    pub status: oberon_protocol::Subscription<oberon_protocol::payloads::LoggerStatus>,
+    pub status: oberon_client::Subscription<oberon_protocol::payloads::LoggerStatus>,
     _watcher: Comms,
 }
 
@@ -197,7 +197,7 @@ pub async fn start_logger(hub: &Hub, watcher_name: &str, args: &[&str]) -> Logge
 /// the probe's stragglers pass: zenoh routes take a moment to form.
 pub async fn until_heard(
     publisher: &Comms,
-    sub: &mut oberon_protocol::Subscription<oberon_protocol::payloads::Heading>,
+    sub: &mut oberon_client::Subscription<oberon_protocol::payloads::Heading>,
 ) {
     use oberon_protocol::payloads::{Heading, HEADING};
     let probe = Heading {

@@ -16,16 +16,15 @@ use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Duration;
 
-use oberon_protocol::client::{describe_security, zenoh_config, ZenohNet};
+use oberon_client::{describe_security, zenoh_config, ZenohNet};
+pub use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_protocol::frame::Frame;
-pub use oberon_protocol::{ZenohAuth, ZenohTls};
 use tokio::sync::mpsc;
 use zenoh::qos::CongestionControl;
 use zenoh::sample::{Locality, SampleKind};
 
+use crate::events::{BridgeCommand, Event, BRIDGE_LINK};
 use crate::queue::{Batch, LinkQueue};
-use crate::router::Event;
-use crate::table::LinkId;
 
 /// How the hub joins zenoh.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -60,16 +59,6 @@ impl Default for BridgeConfig {
             auth: None,
         }
     }
-}
-
-/// The router's link id for the bridge (real links start at 1).
-pub(crate) const BRIDGE_LINK: LinkId = 0;
-
-/// From the router: local processes to announce or withdraw.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) enum BridgeCommand {
-    Declare(String),
-    Undeclare(String),
 }
 
 fn zerr(context: &str, e: zenoh::Error) -> String {

@@ -25,11 +25,12 @@
 
 use std::future::Future;
 
+use oberon_client::{Comms, ConnectError, Options, PublishError, RawMessage};
 use oberon_protocol::payloads::{
     AbsoluteLandmark as WireLandmark, MapAbsolute, MapFilter, MapRelative,
     RelativeState as WireRelative, VehiclePose, MAP_ABSOLUTE, MAP_RELATIVE, VEHICLE_POSE,
 };
-use oberon_protocol::{Comms, ConnectError, Options, Payload, PublishError, RawMessage, Topic};
+use oberon_protocol::{Payload, Topic};
 
 use crate::absolute::AbsoluteLandmark;
 use crate::feed::{Feed, FeedConfig, Output};

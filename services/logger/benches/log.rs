@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use oberon_logfile::{LogReader, LogWriter, WriterOptions};
 use oberon_logger::playback::{play, Controls, PlayOptions, Progress, RealClock, Sink};
-use oberon_logger::{LogReader, LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::{Frame, HeaderRef, Payload};
 

@@ -1,97 +1,24 @@
-//! oberon-logger: the DataLogger and playback of OberonSuite (thesis
-//! 5.6.2: "a system stethoscope" that writes every CMessage, and a
+//! oberon-logger: the DataLogger and playback processes of OberonSuite
+//! (thesis 5.6.2: "a system stethoscope" that writes every CMessage, and a
 //! playback that re-sends them so that "to all other applications this
 //! playback is indistinguishable from real life operation").
 //!
-//! It holds the MCAP log format ([`format`]), the writer, a reader that
-//! survives crashes and damage, the summary index, `info`, export, import
-//! and recovery, the playback engine with an injectable clock, and the two
-//! processes: [`logger::run`] and [`play::run`].
-//! It must not decode payloads except through `oberon_protocol::payloads`,
-//! and never names the wire encoding: frames are stored as received.
+//! It holds the two processes, [`logger::run`] and [`play::run`], and the
+//! playback engine with an injectable clock. The file format is
+//! `oberon-logfile`'s; this crate must not parse or lay out log records
+//! itself, nor decode payloads.
 
-pub mod export;
-pub mod filter;
-pub mod format;
-pub mod import;
-pub mod index;
-pub mod info;
 pub mod logger;
 pub mod play;
 pub mod playback;
-pub mod reader;
-pub mod records;
-pub mod recover;
-pub mod writer;
 
-use std::path::Path;
+pub use oberon_logfile::LogError;
 
-pub use filter::Selection;
-pub use reader::{LogReader, LogRecord, Problem};
-pub use writer::{LogWriter, WriteStats, WriterOptions};
-
-/// Everything that can go wrong in this crate; each names the file, the
-/// process or the line.
+/// Why a logger or playback process stopped.
 #[derive(Debug, thiserror::Error)]
-pub enum LogError {
-    #[error("{what} log file {path}: {reason}")]
-    Io {
-        path: String,
-        what: &'static str,
-        reason: String,
-    },
-    #[error("{path} is not an OberonSuite log: {reason}")]
-    NotLog { path: String, reason: String },
-    #[error("log {path} stopped after an earlier write error")]
-    Failed { path: String },
-    #[error("frame cannot be logged: {reason}")]
-    BadFrame { reason: String },
-    #[error("bad glob {glob:?}")]
-    BadGlob { glob: String },
-    #[error("{file}:{line}: {reason}")]
-    BadLine {
-        file: String,
-        line: usize,
-        reason: String,
-    },
-    #[error("cannot write the output: {reason}")]
-    Output { reason: String },
+pub enum Error {
+    #[error(transparent)]
+    Log(#[from] LogError),
     #[error("{process}: {reason}")]
     Bus { process: String, reason: String },
-}
-
-impl LogError {
-    pub fn io(path: &Path, what: &'static str, e: std::io::Error) -> LogError {
-        LogError::Io {
-            path: path.display().to_string(),
-            what,
-            reason: e.to_string(),
-        }
-    }
-
-    pub fn mcap(path: &Path, what: &'static str, e: mcap::McapError) -> LogError {
-        // The mcap error's text hides its cause ("No space left on device").
-        let mut reason = e.to_string();
-        let mut cause = std::error::Error::source(&e);
-        while let Some(c) = cause {
-            reason = format!("{reason}: {c}");
-            cause = c.source();
-        }
-        LogError::Io {
-            path: path.display().to_string(),
-            what,
-            reason,
-        }
-    }
-
-    /// Fills in the file name of a reader error.
-    pub fn in_file(self, path: &Path) -> LogError {
-        match self {
-            LogError::NotLog { reason, .. } => LogError::NotLog {
-                path: path.display().to_string(),
-                reason,
-            },
-            other => other,
-        }
-    }
 }

@@ -16,13 +16,16 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use oberon_client::{Comms, CommsEvent, Options};
 use oberon_protocol::payloads::{LoggerStatus, LOGGER_STATUS};
-use oberon_protocol::{now_ns, Comms, CommsEvent, Frame, Options};
+use oberon_protocol::{now_ns, Frame};
 use tokio::sync::mpsc;
 
-use crate::format::{self, compact_time, rfc3339, META_END, META_LOG, META_MISSION};
-use crate::writer::{LogWriter, WriterOptions};
-use crate::LogError;
+use oberon_logfile::format::{self, compact_time, rfc3339, META_END, META_LOG, META_MISSION};
+use oberon_logfile::writer::{LogWriter, WriterOptions};
+use oberon_logfile::LogError;
+
+use crate::Error;
 
 /// How the logger runs.
 #[derive(Debug, Clone)]
@@ -136,7 +139,7 @@ impl<'a> FileWriter<'a> {
             "writer".to_owned(),
             format!("oberon-logger {}", format::WRITER_VERSION),
         );
-        meta.insert("mcap".to_owned(), mcap::VERSION.to_owned());
+        meta.insert("mcap".to_owned(), format::MCAP_VERSION.to_owned());
         meta.insert(
             "protocol".to_owned(),
             oberon_protocol::PROTOCOL_VERSION.to_string(),
@@ -271,9 +274,9 @@ fn write_loop(
 pub async fn run(
     cfg: LoggerConfig,
     shutdown: impl Future<Output = ()>,
-) -> Result<LoggerSummary, LogError> {
+) -> Result<LoggerSummary, Error> {
     let process = cfg.opts.name.clone();
-    let bus = |reason: String| LogError::Bus {
+    let bus = |reason: String| Error::Bus {
         process: process.clone(),
         reason,
     };
@@ -355,7 +358,7 @@ pub async fn run(
     drop(tx);
     let joined = tokio::task::spawn_blocking(move || thread.join()).await;
     let result = match joined {
-        Ok(Ok(r)) => r,
+        Ok(Ok(r)) => r.map_err(Error::from),
         _ => Err(bus("the writer thread panicked".into())),
     };
     let summary = LoggerSummary {

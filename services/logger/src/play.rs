@@ -12,15 +12,18 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
+use oberon_client::{Comms, CommsEvent, Options};
 use oberon_protocol::payloads::{PlaybackStatus, HUB_STATUS, PLAYBACK_STATUS};
-use oberon_protocol::{Comms, CommsEvent, Frame, HeaderRef, Options};
+use oberon_protocol::{Frame, HeaderRef};
 use tokio::sync::watch;
 
-use crate::format::HUB_SOURCE;
-use crate::index::read_index;
 use crate::playback::{self, PlayOptions, Progress, RealClock, Sink};
-use crate::reader::LogReader;
-use crate::LogError;
+use oberon_logfile::format::HUB_SOURCE;
+use oberon_logfile::index::read_index;
+use oberon_logfile::reader::LogReader;
+use oberon_logfile::LogError;
+
+use crate::Error;
 
 /// How the playback process runs.
 #[derive(Debug)]
@@ -145,12 +148,9 @@ async fn live_processes(comms: &Comms) -> Result<BTreeSet<String>, String> {
 }
 
 /// Plays the log until it ends (or forever with looping) or `shutdown`.
-pub async fn run(
-    cfg: PlayConfig,
-    shutdown: impl Future<Output = ()>,
-) -> Result<Progress, LogError> {
+pub async fn run(cfg: PlayConfig, shutdown: impl Future<Output = ()>) -> Result<Progress, Error> {
     let process = cfg.opts.name.clone();
-    let bus = |reason: String| LogError::Bus {
+    let bus = |reason: String| Error::Bus {
         process: process.clone(),
         reason,
     };

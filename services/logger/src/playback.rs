@@ -14,9 +14,9 @@ use std::time::{Duration, Instant};
 use oberon_protocol::{Frame, HeaderRef};
 use tokio::sync::watch;
 
-use crate::filter::Selection;
-use crate::format::HUB_SOURCE;
-use crate::reader::{LogRecord, Problem};
+use oberon_logfile::filter::Selection;
+use oberon_logfile::format::HUB_SOURCE;
+use oberon_logfile::reader::{LogRecord, Problem};
 
 /// Monotonic time in ns, and sleeping until a time on it.
 pub trait Clock {

@@ -1,14 +1,15 @@
 //! The playback engine on a fake clock: spacing, rate, start, duration,
 //! loop, pause, stamps and filters, exactly and instantly.
 
+#[path = "../../../logfile/tests/support/mod.rs"]
 mod support;
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 
+use oberon_logfile::{LogReader, LogRecord, Problem, Selection};
 use oberon_logger::playback::{play, Clock, Controls, PlayOptions, Progress, Sink};
-use oberon_logger::{LogReader, LogRecord, Problem, Selection};
 use oberon_protocol::{Frame, HeaderRef};
 use support::{frame, log_bytes};
 use tokio::sync::watch;

@@ -23,10 +23,10 @@ pub use settings::{HelmSettings, ModelSettings, Settings, SettingsError};
 use std::future::Future;
 use std::time::Duration;
 
+use oberon_client::{Comms, ConnectError, Options, PublishError, Subscription};
 use oberon_protocol::payloads::{
     VsiQuery, VsiReply, PID_GAINS, PID_SETPOINT, PID_STATUS, THRUSTER_CMD, VSI_QUERY, VSI_REPLY,
 };
-use oberon_protocol::{Comms, ConnectError, Options, PublishError, Subscription};
 use tokio::time::{Instant, MissedTickBehavior};
 
 #[derive(Debug, Clone)]

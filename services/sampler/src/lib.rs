@@ -15,8 +15,8 @@ pub use sensors::{Gyro, PressureSensor, Settings, SettingsError};
 use std::future::Future;
 use std::time::Duration;
 
+use oberon_client::{Comms, ConnectError, Options, PublishError};
 use oberon_protocol::payloads::{SimTruth, DEPTH, HEADING, SIM_TRUTH, YAW_RATE};
-use oberon_protocol::{Comms, ConnectError, Options, PublishError};
 use tokio::time::{Instant, MissedTickBehavior};
 
 #[derive(Debug, Clone)]

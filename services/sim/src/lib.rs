@@ -17,8 +17,8 @@ pub use settings::{Settings, SettingsError};
 use std::future::Future;
 use std::time::Duration;
 
+use oberon_client::{Comms, ConnectError, Options, PublishError};
 use oberon_protocol::payloads::{SIM_TRUTH, SIM_WORLD, THRUSTER_CMD};
-use oberon_protocol::{Comms, ConnectError, Options, PublishError};
 use tokio::time::{Instant, MissedTickBehavior};
 
 /// How the sim process runs: where the hub is, how fast mission time runs,

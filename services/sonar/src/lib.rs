@@ -31,6 +31,7 @@ pub mod process;
 pub mod processor;
 pub mod scan;
 pub mod seanet;
+pub mod setup;
 pub mod synth;
 
 pub use capture::{decode_capture, report_json, CaptureReport, DecodedPacket, Protocol};

@@ -3,68 +3,9 @@
 //! published as SONAR_PING, PRINCIPAL_RETURN and LANDMARK_OBS.
 
 use std::future::Future;
-use std::path::PathBuf;
 
-use oberon_protocol::{ConnectError, Options, PublishError};
-
-use crate::backend::{self, FilePlayback, PingOutput};
-use crate::config::SonarConfig;
-use crate::error::ConfigError;
-
-/// Where the pings come from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Backend {
-    /// Synthesised from SIM_WORLD and SIM_TRUTH.
-    Sim {
-        /// Noise seed of the synthesised echoes.
-        seed: u64,
-        /// Label an observation with the true target it came from (within
-        /// this distance), as a simulation can; 0 leaves labels out.
-        label_radius_m: f64,
-    },
-    /// A SeaNet head on a serial device.
-    Serial { device: String, baud: u32 },
-    /// A raw capture.
-    File {
-        path: PathBuf,
-        playback: FilePlayback,
-    },
-}
-
-/// How the sonar process runs.
-#[derive(Debug, Clone)]
-pub struct Config {
-    pub comms: Options,
-    /// Mission seconds per wall-clock second.
-    pub time_scale: f64,
-    pub sonar: SonarConfig,
-    pub backend: Backend,
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error(transparent)]
-    Publish(#[from] PublishError),
-    #[error("sonar: bad setting sonar.{}: {}", .0.key, .0.reason)]
-    Config(#[from] ConfigError),
-    #[error("sonar: serial device {device}: {reason}")]
-    Device { device: String, reason: String },
-    #[error(
-        "sonar: the head on {device} stopped answering: no {wanted} after sending {request} \
-         {tries} times, {timeout_s} s apart"
-    )]
-    Silent {
-        device: String,
-        request: String,
-        wanted: String,
-        tries: u32,
-        timeout_s: f64,
-    },
-    #[error("sonar: capture {path}: {reason}")]
-    File { path: String, reason: String },
-}
+use crate::backend::{self, PingOutput};
+pub use crate::setup::{Backend, Config, Error, FilePlayback};
 
 /// Runs until `shutdown` completes (or, for a file, until its end).
 pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(), Error> {

@@ -16,8 +16,9 @@ pub use board::{Blackboard, Settings, SettingsError};
 
 use std::future::Future;
 
+use oberon_client::{Comms, ConnectError, Options, PublishError, RawMessage};
+use oberon_protocol::codec;
 use oberon_protocol::payloads::{VsiQuery, VSI_QUERY, VSI_REPLY};
-use oberon_protocol::{codec, Comms, ConnectError, Options, PublishError, RawMessage};
 use tokio::sync::mpsc;
 use tokio::time::Instant;
 

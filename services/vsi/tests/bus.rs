@@ -3,9 +3,10 @@
 
 use std::time::Duration;
 
+use oberon_client::{Comms, Options};
 use oberon_hub::{Hub, HubConfig};
 use oberon_protocol::payloads::{Depth, Heading, VsiQuery, DEPTH, HEADING, VSI_QUERY, VSI_REPLY};
-use oberon_protocol::{Comms, Options, Topic};
+use oberon_protocol::Topic;
 
 async fn hub() -> (String, tokio::sync::oneshot::Sender<()>) {
     let hub = Hub::bind(HubConfig {
@@ -24,7 +25,7 @@ async fn hub() -> (String, tokio::sync::oneshot::Sender<()>) {
 
 async fn ask(
     comms: &Comms,
-    replies: &mut oberon_protocol::Subscription<oberon_protocol::payloads::VsiReply>,
+    replies: &mut oberon_client::Subscription<oberon_protocol::payloads::VsiReply>,
     var: &str,
 ) -> oberon_protocol::payloads::VsiReply {
     comms

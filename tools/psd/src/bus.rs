@@ -5,7 +5,7 @@
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use oberon_protocol::{Comms, CommsEvent};
+use oberon_client::{Comms, CommsEvent};
 use tokio::sync::{broadcast, watch};
 
 use crate::state::State;

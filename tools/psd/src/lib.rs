@@ -27,7 +27,7 @@ use std::sync::atomic::AtomicU64;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use oberon_protocol::{Comms, ConnectError, Options};
+use oberon_client::{Comms, ConnectError, Options};
 use tokio::net::TcpListener;
 use tokio::sync::watch;
 

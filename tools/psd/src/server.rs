@@ -17,8 +17,8 @@ use axum::http::{header, HeaderMap, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 use axum::Router;
+use oberon_client::Comms;
 use oberon_protocol::payloads::{PID_GAINS, PID_SETPOINT};
-use oberon_protocol::Comms;
 use tokio::sync::watch;
 
 use crate::auth::Auth;

@@ -6,9 +6,9 @@
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
+use oberon_client::RawMessage;
 use oberon_protocol::glob::glob_match;
 use oberon_protocol::payloads::payload_to_json;
-use oberon_protocol::RawMessage;
 use serde::Serialize;
 
 /// Characters of a decoded value shown in the panel.

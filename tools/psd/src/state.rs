@@ -7,9 +7,10 @@ use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 use std::time::Instant;
 
+use oberon_client::RawMessage;
 use oberon_protocol::codec;
 use oberon_protocol::payloads::*;
-use oberon_protocol::{Payload, RawMessage};
+use oberon_protocol::Payload;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 

@@ -199,9 +199,10 @@ pub fn update(state: &mut State, c: &mut Cursors, now: Instant) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use oberon_client::RawMessage;
     use oberon_protocol::frame::message_frame;
     use oberon_protocol::payloads::{Heading, HubStatus, ProcessStatus, SonarPing};
-    use oberon_protocol::{HeaderRef, Payload, RawMessage};
+    use oberon_protocol::{HeaderRef, Payload};
 
     fn msg<T: Payload>(name: &str, source: &str, t: f64, value: &T) -> RawMessage {
         let header = HeaderRef {

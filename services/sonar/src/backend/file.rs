@@ -27,22 +27,12 @@ use crate::capture::Protocol;
 use crate::decoder::{Decoder, Framer, Item};
 use crate::imagenex::{self, Imagenex881Framer};
 use crate::packet::Packet;
-use crate::process::{Config, Error};
 use crate::seanet::{self, Body, SeaNetFramer};
+use crate::setup::{Config, Error, FilePlayback};
 
 /// Longest pause between two pings, recorded or from a very low `rate`
 /// (a capture that spans a gap, or midnight, should not stall playback).
 const MAX_RECORDED_GAP_S: f64 = 10.0;
-
-/// How a file is played.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FilePlayback {
-    pub protocol: Protocol,
-    /// Pings per second; None: recorded spacing, or the mission's scan rate.
-    pub rate: Option<f64>,
-    /// Start again at the end of the file.
-    pub repeat: bool,
-}
 
 /// A ping as decoded, and the host time stamp a frame may carry.
 trait Recorded {

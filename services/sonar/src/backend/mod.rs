@@ -20,7 +20,7 @@ pub mod serial;
 pub mod sim;
 pub mod tty;
 
+pub use crate::setup::FilePlayback;
 pub use fake_head::{FakeHeadConfig, Faults};
-pub use file::FilePlayback;
 pub use output::PingOutput;
 pub use tty::Tty;

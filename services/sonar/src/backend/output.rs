@@ -6,15 +6,16 @@
 
 use std::f64::consts::PI;
 
+use oberon_client::{Comms, Options};
+use oberon_protocol::now_ns;
 use oberon_protocol::payloads::{self, HEADING, LANDMARK_OBS, PRINCIPAL_RETURN, SONAR_PING};
-use oberon_protocol::{now_ns, Comms, Options};
 use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
 use crate::config::ProcessingConfig;
 use crate::landmarks::LandmarkObs;
-use crate::process::Error;
 use crate::processor::{Ping, SonarProcessor};
+use crate::setup::Error;
 
 /// A heading nobody has measured: 0 with a sigma of pi (anything).
 pub const UNKNOWN_HEADING: (f64, f64) = (0.0, PI);

@@ -28,8 +28,8 @@ use crate::angle::wrap_2pi;
 use crate::config::SerialConfig;
 use crate::decoder::{Decoder, Item};
 use crate::head_command::{head_info, HeadCommand};
-use crate::process::{Config, Error};
 use crate::seanet::{self, Body, Message, SeaNetFramer};
+use crate::setup::{Config, Error};
 
 /// Milliseconds since midnight UTC, the time mtSendData carries.
 fn time_of_day_ms() -> u32 {

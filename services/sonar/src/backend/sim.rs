@@ -8,8 +8,8 @@ use oberon_protocol::payloads::{self, SIM_TRUTH, SIM_WORLD};
 use tokio::time::MissedTickBehavior;
 
 use super::output::PingOutput;
-use crate::process::{Config, Error};
 use crate::scan::ScanHead;
+use crate::setup::{Config, Error};
 use crate::synth::{synth_ping, Pose, SplitMix64, Target, World};
 
 fn world_of(w: &payloads::SimWorld) -> World {

@@ -4,7 +4,8 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use oberon_protocol::{now_ns, Comms, Options, ZenohOptions};
+use oberon_client::{Comms, Options, ZenohOptions};
+use oberon_protocol::now_ns;
 
 use super::stats::{one_way_us, SinkReport, SINK_BATCH};
 use super::RoleArgs;

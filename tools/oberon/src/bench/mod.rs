@@ -92,7 +92,7 @@ pub enum Role {
 #[derive(Debug, Clone, Args)]
 pub struct RoleArgs {
     pub role: Role,
-    #[arg(long, default_value = oberon_protocol::DEFAULT_HUB)]
+    #[arg(long, default_value = oberon_client::DEFAULT_HUB)]
     pub hub: String,
     #[arg(long)]
     pub endpoint: Option<String>,

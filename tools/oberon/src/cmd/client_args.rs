@@ -3,12 +3,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use oberon_protocol::Options;
+use oberon_client::Options;
 
 #[derive(Debug, Clone, Args)]
 pub struct ClientArgs {
     /// CommHub address.
-    #[arg(long, env = "OBERON_HUB", default_value = oberon_protocol::DEFAULT_HUB)]
+    #[arg(long, env = "OBERON_HUB", default_value = oberon_client::DEFAULT_HUB)]
     pub hub: String,
     /// File holding the hub's token, when it has one.
     #[arg(long, env = "OBERON_TOKEN_FILE")]

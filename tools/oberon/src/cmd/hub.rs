@@ -6,14 +6,14 @@ use std::time::Duration;
 
 use anyhow::Context;
 use clap::Args;
+use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_hub::bridge::BridgeConfig;
 use oberon_hub::{Hub, HubConfig};
-use oberon_protocol::{ZenohAuth, ZenohTls};
 
 #[derive(Debug, Args)]
 pub struct HubArgs {
     /// Address to listen on; a non-loopback address needs --token-file.
-    #[arg(long, default_value = oberon_protocol::DEFAULT_HUB)]
+    #[arg(long, default_value = oberon_client::DEFAULT_HUB)]
     pub listen: String,
     /// File holding the token every client must present.
     #[arg(long)]

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use oberon_logger::{export, import, info, recover, Problem, Selection};
+use oberon_logfile::{export, import, info, recover, Problem, Selection};
 
 #[derive(Debug, Args)]
 pub struct LogArgs {
@@ -115,7 +115,7 @@ pub fn run(args: LogArgs) -> anyhow::Result<()> {
             let mut out = std::io::BufWriter::new(stdout.lock());
             let report = export::for_each(&file, &sel, |rec, h| {
                 writeln!(out, "{}", export::cat_line(rec, h)).map_err(|e| {
-                    oberon_logger::LogError::Output {
+                    oberon_logfile::LogError::Output {
                         reason: e.to_string(),
                     }
                 })

@@ -6,8 +6,9 @@ use std::time::Duration;
 
 use anyhow::{bail, Context};
 use clap::Args;
+use oberon_client::{Comms, CommsEvent};
 use oberon_protocol::payloads::{message_info, KeyValues};
-use oberon_protocol::{codec, names, Comms, CommsEvent, Payload};
+use oberon_protocol::{codec, names, Payload};
 
 use super::client_args::ClientArgs;
 

@@ -6,8 +6,8 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use clap::Args;
+use oberon_client::{Comms, RawMessage};
 use oberon_protocol::payloads::payload_to_json;
-use oberon_protocol::{Comms, RawMessage};
 
 use super::client_args::ClientArgs;
 
@@ -71,7 +71,7 @@ pub fn run(args: SpyArgs) -> anyhow::Result<()> {
     crate::runtime::block_on(spy(args, opts))?
 }
 
-async fn spy(args: SpyArgs, opts: oberon_protocol::Options) -> anyhow::Result<()> {
+async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> {
     let comms = Comms::connect(opts).await?;
     let mut sub = comms.subscribe_raw(&args.name_glob).from(&args.from);
     sub.ready().await;

@@ -21,7 +21,7 @@
 
 use std::path::{Path, PathBuf};
 
-use oberon_protocol::{ZenohAuth, ZenohTls};
+use oberon_client::{ZenohAuth, ZenohTls};
 use serde::Deserialize;
 
 /// One `[[machine]]`.
@@ -317,7 +317,7 @@ impl MachineZenoh {
     /// The files this machine needs, with their mission keys, checked on
     /// the machine that runs it (a missing file names its key and line).
     pub fn check_files(&self) -> Result<(), Invalid> {
-        let net = oberon_protocol::client::ZenohNet {
+        let net = oberon_client::ZenohNet {
             mode: &self.mode,
             listen: &self.listen,
             connect: &self.connect,
@@ -329,7 +329,7 @@ impl MachineZenoh {
         let tls = self.tls();
         let auth = self.auth();
         let check = |key: &str, tls: Option<&ZenohTls>, auth: Option<&ZenohAuth>| {
-            oberon_protocol::client::zenoh_config(oberon_protocol::client::ZenohNet {
+            oberon_client::zenoh_config(oberon_client::ZenohNet {
                 tls,
                 auth,
                 // Endpoints are checked with the mission; files here.

@@ -106,7 +106,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
     let hub = match (&args.hub, machine.as_ref().and_then(|m| m.hub.clone())) {
         (Some(h), _) => h.clone(),
         (None, Some(h)) => h,
-        (None, None) => oberon_protocol::DEFAULT_HUB.to_owned(),
+        (None, None) => oberon_client::DEFAULT_HUB.to_owned(),
     };
     let hub_zenoh = machine
         .as_ref()

@@ -5,8 +5,8 @@ use std::fmt::Write;
 use std::path::PathBuf;
 use std::time::Duration;
 
+use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{HubStatus, LoggerStatus, HUB_STATUS, LOGGER_STATUS};
-use oberon_protocol::{Comms, Options};
 
 /// What the hub (and the logger, if any) said at the end.
 #[derive(Debug, Default)]

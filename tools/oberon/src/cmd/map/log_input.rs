@@ -15,8 +15,8 @@ use anyhow::Context;
 use oberon_gpf::mapper::History;
 use oberon_gpf::offline::OfflineResult;
 use oberon_gpf::{Event, Feed, FeedConfig};
-use oberon_logger::format::META_MISSION;
-use oberon_logger::LogReader;
+use oberon_logfile::format::META_MISSION;
+use oberon_logfile::LogReader;
 use oberon_protocol::payloads::{SimTruth, SimWorld, SIM_TRUTH, SIM_WORLD};
 use oberon_protocol::{codec, HeaderRef, Payload, Topic};
 

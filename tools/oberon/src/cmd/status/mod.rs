@@ -1,14 +1,15 @@
 //! `oberon status`: the CommHub window, once or live (`--watch`).
 
 mod tui;
+mod view_state;
 mod watch;
 
 use std::time::Duration;
 
 use anyhow::Context;
 use clap::Args;
+use oberon_client::Comms;
 use oberon_protocol::payloads::{HubStatus, ProcessStatus, HUB_STATUS};
-use oberon_protocol::Comms;
 
 use super::client_args::ClientArgs;
 
@@ -43,7 +44,7 @@ pub fn run(args: StatusArgs) -> anyhow::Result<()> {
 }
 
 /// Asks the hub for its status and waits for the reply addressed to us.
-pub async fn fetch(opts: oberon_protocol::Options) -> anyhow::Result<HubStatus> {
+pub async fn fetch(opts: oberon_client::Options) -> anyhow::Result<HubStatus> {
     let hub = opts.hub.clone();
     let comms = Comms::connect(opts).await?;
     let mut replies = comms.subscribe(&HUB_STATUS).from("commhub");

@@ -9,7 +9,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Paragraph, Row, Table};
 use ratatui::{DefaultTerminal, Frame};
 
-use super::watch::WatchState;
+use super::view_state::WatchState;
 use super::{age, filters, si};
 
 pub struct Terminal {

@@ -37,6 +37,8 @@ pub const META_END: &str = "oberon.log.end";
 pub const HUB_SOURCE: &str = "commhub";
 /// The version of this crate, written into every log.
 pub const WRITER_VERSION: &str = env!("CARGO_PKG_VERSION");
+/// The version of the mcap crate that writes the container.
+pub const MCAP_VERSION: &str = mcap::VERSION;
 
 /// `2026-12-14T19:27:19.123Z` for `ns` since the UNIX epoch.
 pub fn rfc3339(ns: u64) -> String {

@@ -4,7 +4,7 @@
 use std::io::Cursor;
 use std::path::Path;
 
-use oberon_logger::{LogWriter, WriterOptions};
+use oberon_logfile::{LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::payloads::Heading;
 use oberon_protocol::{Frame, HeaderRef, Payload};

@@ -1,7 +1,7 @@
 //! Errors of the Comms client. Each names the process and the message.
 
-use crate::codec::CodecError;
-use crate::control::RefuseReason;
+use oberon_protocol::codec::CodecError;
+use oberon_protocol::control::RefuseReason;
 
 /// Joining the hub failed.
 #[derive(Debug, thiserror::Error)]

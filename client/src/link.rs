@@ -6,19 +6,24 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bytes::BytesMut;
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::io::AsyncWriteExt;
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
 
-use super::error::ConnectError;
-use super::{CommsEvent, Inner};
-use crate::control::{Control, Hello, HelloReply};
-use crate::frame::{split_frame, Frame};
-use crate::glob::glob_match;
+use crate::error::ConnectError;
 use crate::net::write_all_shared;
+use crate::reader::{FrameReader, ReadError};
+use crate::{CommsEvent, Inner};
+use oberon_protocol::control::{Control, Hello, HelloReply};
+use oberon_protocol::frame::Frame;
+use oberon_protocol::glob::glob_match;
+
+/// A connection to the hub after its handshake, with anything the hub sent
+/// after its welcome already in the reader's buffer.
+pub(crate) type HubStream = FrameReader<TcpStream>;
 
 /// Opens a TCP connection and completes the handshake.
-pub(crate) async fn establish(inner: &Inner) -> Result<TcpStream, ConnectError> {
+pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> {
     let opts = &inner.opts;
     let io_err = |source| ConnectError::Io {
         name: opts.name.clone(),
@@ -47,28 +52,31 @@ pub(crate) async fn establish(inner: &Inner) -> Result<TcpStream, ConnectError> 
                 reason: e.to_string(),
             })?;
         stream.write_all(&out).await.map_err(io_err)?;
-        let frame = read_one_frame(&mut stream, opts.max_frame)
+        let mut reader = FrameReader::new(stream, opts.max_frame);
+        // The whole handshake is bounded by `timeout` below.
+        let frame = reader
+            .read_frame(timeout)
             .await
-            .map_err(|reason| ConnectError::Handshake {
+            .map_err(|e| ConnectError::Handshake {
                 name: opts.name.clone(),
                 hub: opts.hub.clone(),
-                reason,
+                reason: format!("during the handshake: {e}"),
             })?;
         let reply = HelloReply::decode(&frame).map_err(|e| ConnectError::Handshake {
             name: opts.name.clone(),
             hub: opts.hub.clone(),
             reason: match e {
-                crate::control::HandshakeError::Version { peer, ours } if peer < ours => {
+                oberon_protocol::control::HandshakeError::Version { peer, ours } if peer < ours => {
                     format!("the hub speaks protocol {peer}, this client {ours}: upgrade the hub")
                 }
-                crate::control::HandshakeError::Version { peer, ours } => format!(
+                oberon_protocol::control::HandshakeError::Version { peer, ours } => format!(
                     "the hub speaks protocol {peer}, this client {ours}: upgrade this client"
                 ),
                 other => other.to_string(),
             },
         })?;
         match reply {
-            HelloReply::Welcome { .. } => Ok(stream),
+            HelloReply::Welcome { .. } => Ok(reader),
             HelloReply::Refused { reason, message } => Err(ConnectError::Refused {
                 name: opts.name.clone(),
                 hub: opts.hub.clone(),
@@ -87,38 +95,15 @@ pub(crate) async fn establish(inner: &Inner) -> Result<TcpStream, ConnectError> 
     }
 }
 
-/// Reads exactly one frame with no read-ahead past it (handshake only).
-async fn read_one_frame(stream: &mut TcpStream, max: usize) -> Result<Frame, String> {
-    let mut prefix = [0u8; 4];
-    stream
-        .read_exact(&mut prefix)
-        .await
-        .map_err(|e| format!("hub closed during handshake: {e}"))?;
-    let len = u32::from_le_bytes(prefix) as usize;
-    if len > max {
-        return Err(format!("handshake frame of {len} bytes exceeds {max}"));
-    }
-    let mut buf = BytesMut::with_capacity(4 + len);
-    buf.extend_from_slice(&prefix);
-    buf.resize(4 + len, 0);
-    stream
-        .read_exact(&mut buf[4..])
-        .await
-        .map_err(|e| format!("hub closed during handshake: {e}"))?;
-    match split_frame(&mut buf, max) {
-        Ok(Some(frame)) => Ok(frame),
-        Ok(None) => Err("incomplete handshake frame".into()),
-        Err(e) => Err(e.to_string()),
-    }
-}
-
 /// Runs reader and writer until either ends; returns why the link broke.
-pub(crate) async fn run(inner: Arc<Inner>, stream: TcpStream) -> String {
+pub(crate) async fn run(inner: Arc<Inner>, stream: HubStream) -> String {
+    let (stream, read_ahead) = stream.into_parts();
     let (read_half, write_half) = stream.into_split();
+    let reader = FrameReader::with_buffer(read_half, read_ahead, inner.opts.max_frame);
     let write_half = Arc::new(write_half);
     inner.outbox.attach(write_half.clone());
     let reason = tokio::select! {
-        reason = read_loop(&inner, read_half) => reason,
+        reason = read_loop(&inner, reader) => reason,
         reason = write_loop(&inner, &write_half) => reason,
         _ = inner.shutdown_signal() => "closed by this process".into(),
     };
@@ -179,13 +164,11 @@ pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame
     }
 }
 
-async fn read_loop(inner: &Inner, mut half: OwnedReadHalf) -> String {
-    let max = inner.opts.max_frame;
-    let mut buf = BytesMut::with_capacity(64 * 1024);
+async fn read_loop(inner: &Inner, mut reader: FrameReader<OwnedReadHalf>) -> String {
     let mut cache = RouteCache::default();
     loop {
         loop {
-            let frame = match split_frame(&mut buf, max) {
+            let frame = match reader.next_buffered() {
                 Ok(Some(frame)) => frame,
                 Ok(None) => break,
                 Err(e) => return format!("bad frame from hub: {e}"),
@@ -196,19 +179,18 @@ async fn read_loop(inner: &Inner, mut half: OwnedReadHalf) -> String {
                 dispatch(inner, &mut cache, frame).await;
             }
         }
-        if buf.capacity() - buf.len() < 4096 {
-            buf.reserve(64 * 1024);
-        }
-        match tokio::time::timeout(inner.opts.ping_timeout, half.read_buf(&mut buf)).await {
-            Ok(Ok(0)) => return "hub closed the connection".into(),
-            Ok(Ok(_)) => {}
-            Ok(Err(e)) => return format!("read from hub failed: {e}"),
-            Err(_) => {
+        match reader.fill(inner.opts.ping_timeout).await {
+            Ok(()) => {}
+            Err(ReadError::Closed | ReadError::ClosedInFrame { .. }) => {
+                return "hub closed the connection".into()
+            }
+            Err(ReadError::Idle(t)) => {
                 return format!(
                     "no frame from the hub for {:.1} s (ping timeout)",
-                    inner.opts.ping_timeout.as_secs_f64()
+                    t.as_secs_f64()
                 )
             }
+            Err(e) => return format!("read from hub: {e}"),
         }
     }
 }

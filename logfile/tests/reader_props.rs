@@ -4,7 +4,7 @@
 
 mod support;
 
-use oberon_logger::LogReader;
+use oberon_logfile::LogReader;
 use proptest::prelude::*;
 use std::sync::OnceLock;
 use support::{frames, log_bytes};
@@ -79,7 +79,7 @@ proptest! {
         bytes.extend_from_slice(&junk);
         let _ = read_all(&bytes);
         let _ = read_all(&junk);
-        let _ = oberon_logger::index::read_index(&mut std::io::Cursor::new(&bytes));
+        let _ = oberon_logfile::index::read_index(&mut std::io::Cursor::new(&bytes));
     }
 
     #[test]
@@ -91,11 +91,11 @@ proptest! {
             let i = damaged.len() - 1 - (at % damaged.len().min(4096));
             damaged[i] ^= x;
         }
-        let good = oberon_logger::index::read_index(&mut std::io::Cursor::new(bytes)).expect("index");
+        let good = oberon_logfile::index::read_index(&mut std::io::Cursor::new(bytes)).expect("index");
         prop_assert_eq!(good.messages, want.len() as u64);
         // The summary is CRC-checked: damage gives no index (then info
         // scans), never a wrong one.
-        if let Some(index) = oberon_logger::index::read_index(&mut std::io::Cursor::new(&damaged)) {
+        if let Some(index) = oberon_logfile::index::read_index(&mut std::io::Cursor::new(&damaged)) {
             prop_assert_eq!(index.messages, good.messages);
             prop_assert_eq!(&index.chunks, &good.chunks);
             prop_assert_eq!(&index.channels, &good.channels);

@@ -1,5 +1,5 @@
 //! `Comms` over zenoh, without a hub: the same outbox, the same
-//! subscriptions, the documented key scheme (`crate::zenoh_keys`) and the
+//! subscriptions, the documented key scheme (`oberon_protocol::zenoh_keys`) and the
 //! frame bytes as payload, so a zenoh-only process and a process behind a
 //! bridged hub see each other as they would through one hub.
 //!
@@ -16,14 +16,14 @@ use tokio::sync::mpsc;
 use zenoh::qos::CongestionControl;
 use zenoh::sample::Locality;
 
-use super::error::ConnectError;
-use super::link::{dispatch, RouteCache};
-use super::options::ZenohOptions;
-use super::zenoh_config::{describe_security, zenoh_config, ZenohNet};
-use super::Inner;
-use crate::control::{Control, RefuseReason};
-use crate::frame::{split_frame, Frame};
-use crate::zenoh_keys as keys;
+use crate::error::ConnectError;
+use crate::link::{dispatch, RouteCache};
+use crate::options::ZenohOptions;
+use crate::zenoh_config::{describe_security, zenoh_config, ZenohNet};
+use crate::Inner;
+use oberon_protocol::control::{Control, RefuseReason};
+use oberon_protocol::frame::{split_frame, Frame};
+use oberon_protocol::zenoh_keys as keys;
 
 fn handshake_error(inner: &Inner, reason: String) -> ConnectError {
     ConnectError::Handshake {
@@ -240,6 +240,3 @@ async fn write_loop(
 
 /// How long a new process waits to reach its first zenoh peer or router.
 const PEER_WAIT: Duration = Duration::from_secs(3);
-
-/// How long a new process waits for an answer to "is my name taken?".
-pub const DEFAULT_NAME_CHECK: Duration = Duration::from_millis(300);

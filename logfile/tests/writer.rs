@@ -5,7 +5,7 @@ mod support;
 use std::io::Cursor;
 use std::path::Path;
 
-use oberon_logger::{LogReader, LogWriter, WriterOptions};
+use oberon_logfile::{LogReader, LogWriter, WriterOptions};
 use support::{frames, log_bytes};
 
 #[test]

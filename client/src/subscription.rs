@@ -12,13 +12,13 @@ use std::time::Duration;
 use futures_core::Stream;
 use tokio::sync::mpsc;
 
-use super::error::RecvError;
-use super::Comms;
-use crate::codec;
-use crate::frame::Frame;
-use crate::glob::is_valid_glob;
-use crate::header::{Header, HeaderRef};
-use crate::topic::Payload;
+use crate::error::RecvError;
+use crate::Comms;
+use oberon_protocol::codec;
+use oberon_protocol::frame::Frame;
+use oberon_protocol::glob::is_valid_glob;
+use oberon_protocol::header::{Header, HeaderRef};
+use oberon_protocol::topic::Payload;
 
 /// A typed message with its header.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,8 +2,11 @@
 
 use std::time::Duration;
 
-use crate::control::Overflow;
-use crate::frame::DEFAULT_MAX_FRAME;
+use oberon_protocol::control::Overflow;
+use oberon_protocol::frame::DEFAULT_MAX_FRAME;
+
+/// How long a new zenoh process waits for an answer to "is my name taken?".
+pub const DEFAULT_NAME_CHECK: Duration = Duration::from_millis(300);
 
 /// The default hub address, as in MOOS's habit of one well-known port.
 pub const DEFAULT_HUB: &str = "127.0.0.1:7500";
@@ -22,9 +25,9 @@ pub struct ZenohOptions {
     /// zenoh link lease, ms: how soon a silent peer counts as gone.
     pub lease_ms: Option<u64>,
     /// TLS on `tls/` endpoints.
-    pub tls: Option<super::zenoh_config::ZenohTls>,
+    pub tls: Option<crate::zenoh_config::ZenohTls>,
     /// zenoh user/password authentication.
-    pub auth: Option<super::zenoh_config::ZenohAuth>,
+    pub auth: Option<crate::zenoh_config::ZenohAuth>,
 }
 
 impl ZenohOptions {
@@ -35,7 +38,7 @@ impl ZenohOptions {
             connect: Vec::new(),
             listen: Vec::new(),
             multicast: false,
-            name_check: super::zenoh_link::DEFAULT_NAME_CHECK,
+            name_check: DEFAULT_NAME_CHECK,
             lease_ms: None,
             tls: None,
             auth: None,

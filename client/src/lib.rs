@@ -1,9 +1,15 @@
-//! `Comms`, the thesis's CMessageCommSocket: join the hub in a few lines,
-//! publish, send point to point, subscribe with filters, reconnect by itself.
+//! oberon-client: `Comms`, the thesis's CMessageCommSocket: join the hub in
+//! a few lines, publish, send point to point, subscribe with filters,
+//! reconnect by itself, over TCP or zenoh.
+//!
+//! It sits above the wire crate (`oberon-protocol`), which defines every
+//! byte; this crate owns sockets, tasks and timing. It must not define wire
+//! layouts of its own, nor route: routing belongs to `oberon-hub`.
 //!
 //! ```no_run
 //! # async fn demo() -> Result<(), Box<dyn std::error::Error>> {
-//! use oberon_protocol::{Comms, Options, payloads::{HEADING, Heading}};
+//! use oberon_client::{Comms, Options};
+//! use oberon_protocol::payloads::{HEADING, Heading};
 //! let comms = Comms::connect(Options::new("helm", "127.0.0.1:7500")).await?;
 //! let mut headings = comms.subscribe(&HEADING).from("sampler");
 //! comms.publish(&HEADING, &Heading { heading: 0.5, sigma: 0.01 }).await?;
@@ -15,8 +21,10 @@
 
 mod error;
 mod link;
+pub mod net;
 mod options;
 mod outbox;
+pub mod reader;
 mod subscription;
 mod zenoh_config;
 mod zenoh_link;
@@ -36,12 +44,12 @@ use std::time::Duration;
 
 use tokio::sync::{broadcast, oneshot, watch};
 
-use crate::control::{Control, RefuseReason};
-use crate::frame::{encode_message, encode_message_raw, Frame};
-use crate::header::{now_ns, HeaderRef};
-use crate::names::{is_message_name, is_process_name};
-use crate::topic::{Payload, Topic};
 use link::Route;
+use oberon_protocol::control::{Control, RefuseReason};
+use oberon_protocol::frame::{encode_message, encode_message_raw, Frame};
+use oberon_protocol::header::{now_ns, HeaderRef};
+use oberon_protocol::names::{is_message_name, is_process_name};
+use oberon_protocol::topic::{Payload, Topic};
 use outbox::Outbox;
 
 /// Things that happen to the link, for processes that care.
@@ -273,7 +281,10 @@ impl Comms {
         name: &str,
         dest: Option<&str>,
         schema: u32,
-        encode: impl Fn(&mut bytes::BytesMut, &HeaderRef<'_>) -> Result<(), crate::codec::CodecError>,
+        encode: impl Fn(
+            &mut bytes::BytesMut,
+            &HeaderRef<'_>,
+        ) -> Result<(), oberon_protocol::codec::CodecError>,
     ) -> Result<u64, PublishError> {
         let inner = self.inner();
         let source = inner.opts.name.as_str();
@@ -303,7 +314,7 @@ impl Comms {
             .outbox
             .push(|buf, _| {
                 buf.extend_from_slice(bytes);
-                Ok::<(), crate::codec::CodecError>(())
+                Ok::<(), oberon_protocol::codec::CodecError>(())
             })
             .await;
         self.finish("frame", result).map(|_| ())
@@ -326,7 +337,7 @@ impl Comms {
     fn finish(
         &self,
         name: &str,
-        result: Result<Result<u64, crate::codec::CodecError>, outbox::Closed>,
+        result: Result<Result<u64, oberon_protocol::codec::CodecError>, outbox::Closed>,
     ) -> Result<u64, PublishError> {
         match result {
             Ok(Ok(seq)) => Ok(seq),
@@ -439,7 +450,7 @@ impl Comms {
 
 /// Keeps the link up: runs it, and on a break reconnects with backoff and
 /// re-subscribes.
-async fn supervise(inner: Arc<Inner>, first: tokio::net::TcpStream) {
+async fn supervise(inner: Arc<Inner>, first: link::HubStream) {
     let mut stream = Some(first);
     loop {
         if let Some(s) = stream.take() {
