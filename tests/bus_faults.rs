@@ -375,12 +375,41 @@ fn oberon_cli_status(addr: &str) -> String {
 async fn a_protocol_mismatch_says_which_side_to_upgrade() {
     let hub = Hub::start();
     let mut frame = BytesMut::new();
-    encode_hello_with_version(&mut frame, &hello("future"), 2).expect("enc");
+    encode_hello_with_version(&mut frame, &hello("future"), 3).expect("enc");
     let (_stream, reply) = raw_client(&hub.addr, frame).await;
     match reply {
         HelloReply::Refused { reason, message } => {
-            assert_eq!(reason, RefuseReason::ProtocolMismatch { client: 2, hub: 1 });
+            assert_eq!(reason, RefuseReason::ProtocolMismatch { client: 3, hub: 2 });
             assert!(message.contains("upgrade the hub"), "{message}");
+        }
+        other => panic!("expected refusal, got {other:?}"),
+    }
+}
+
+/// A protocol-1 client (varint layout, the suite before protocol 2) is
+/// refused at the handshake and told to upgrade; nothing it sends is read
+/// as protocol 2.
+#[tokio::test]
+async fn a_protocol_1_client_is_told_to_upgrade() {
+    let hub = Hub::start();
+    let body = oberon_protocol::codec::encode_to_vec_in(
+        oberon_protocol::codec::Layout::Varint,
+        &hello("old-helm"),
+        "hello",
+    )
+    .expect("enc");
+    let mut payload = b"OBRN".to_vec();
+    payload.extend_from_slice(&1u16.to_le_bytes());
+    payload.extend_from_slice(&body);
+    let mut frame = BytesMut::new();
+    frame.extend_from_slice(&(2 + payload.len() as u32).to_le_bytes());
+    frame.extend_from_slice(&0u16.to_le_bytes());
+    frame.extend_from_slice(&payload);
+    let (_stream, reply) = raw_client(&hub.addr, frame).await;
+    match reply {
+        HelloReply::Refused { reason, message } => {
+            assert_eq!(reason, RefuseReason::ProtocolMismatch { client: 1, hub: 2 });
+            assert!(message.contains("upgrade the client"), "{message}");
         }
         other => panic!("expected refusal, got {other:?}"),
     }

@@ -102,6 +102,21 @@ fn make_log(path: &Path, sources: &[&str], n: u64) {
     w.close().expect("close");
 }
 
+/// The middle of the body of the first MCAP chunk record (opcode 0x06)
+/// that starts after `offset`, walking the records from the magic.
+fn chunk_middle_after(bytes: &[u8], offset: usize) -> usize {
+    let mut at = 8;
+    while at + 9 <= bytes.len() {
+        let op = bytes[at];
+        let len = u64::from_le_bytes(bytes[at + 1..at + 9].try_into().expect("8 bytes")) as usize;
+        if op == 0x06 && at >= offset && len > 64 {
+            return at + 9 + len / 2;
+        }
+        at += 9 + len;
+    }
+    panic!("no chunk after byte {offset}");
+}
+
 fn count(path: &Path) -> (usize, usize) {
     let (mut ok, mut bad) = (0, 0);
     for item in LogReader::open(path).expect("open") {
@@ -256,7 +271,7 @@ fn truncated_and_flipped_files_are_reported_and_skipped() {
     // Bytes flipped in the middle of a chunk: that chunk is skipped, the
     // rest is read, and the CLI reports it without panicking.
     let mut flipped = bytes.clone();
-    let mid = flipped.len() / 3;
+    let mid = chunk_middle_after(&bytes, bytes.len() / 3);
     for b in &mut flipped[mid..mid + 16] {
         *b ^= 0x5a;
     }

@@ -89,6 +89,10 @@ pub fn import_jsonl(input: &Path, output: &Path) -> Result<WriteStats, LogError>
         "writer".to_owned(),
         crate::format::WRITER_VERSION.to_owned(),
     );
+    meta.insert(
+        "protocol".to_owned(),
+        oberon_protocol::PROTOCOL_VERSION.to_string(),
+    );
     writer.write_metadata(crate::format::META_LOG, meta)?;
     for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
         let line = line.map_err(|e| LogError::io(input, "cannot read", e))?;

@@ -9,7 +9,11 @@ use std::io::{Read, Seek, SeekFrom};
 
 use bytes::Bytes;
 use mcap::records::Record;
-use oberon_protocol::Frame;
+use oberon_protocol::codec::Layout;
+use oberon_protocol::upgrade::frame_from_v1;
+use oberon_protocol::{Frame, PROTOCOL_VERSION};
+
+use crate::format::META_LOG;
 
 use crate::LogError;
 
@@ -34,7 +38,8 @@ pub struct LogRecord {
     pub log_time: u64,
     /// The header stamp.
     pub publish_time: u64,
-    /// The frame exactly as received.
+    /// The frame as received; from a protocol-1 log, the same message
+    /// rewritten in this build's protocol (`oberon_protocol::upgrade`).
     pub frame: Frame,
 }
 
@@ -65,6 +70,9 @@ pub struct ReadState {
     pub bad_chunks: u64,
     /// Bytes of the file skipped as damaged or incomplete.
     pub skipped_bytes: u64,
+    /// The wire protocol of the logged frames, from the log's metadata
+    /// (this build's when the log does not say).
+    pub protocol: u16,
 }
 
 /// Iterates the messages of a log; `Err` items report damage and the
@@ -119,15 +127,47 @@ impl<R: Read + Seek> LogReader<R> {
                 reason: "it does not start with the MCAP magic".into(),
             });
         }
-        Ok(LogReader {
+        let mut reader = LogReader {
             src,
             len,
             pos: 8,
             pending: VecDeque::new(),
             done: false,
             body: Vec::new(),
-            state: ReadState::default(),
-        })
+            state: ReadState {
+                protocol: PROTOCOL_VERSION,
+                ..ReadState::default()
+            },
+        };
+        if let Some(protocol) = reader.leading_protocol() {
+            reader.state.protocol = protocol;
+        }
+        Ok(reader)
+    }
+
+    /// The protocol named by the logger's metadata record, which it writes
+    /// before any message: known before a seek skips past it. Looks at the
+    /// first few records only.
+    fn leading_protocol(&mut self) -> Option<u16> {
+        let mut at = 8;
+        for _ in 0..16 {
+            let (op, len) = self.record_prefix(at)?;
+            match op {
+                OP_METADATA if len <= self.len - at - 9 && len < (1 << 24) => {
+                    self.read_exact_at(at + 9, len as usize).ok()?;
+                    let parsed = crate::records::parse_record(OP_METADATA, &self.body);
+                    if let Ok(Record::Metadata(m)) = parsed {
+                        if m.name == META_LOG {
+                            return m.metadata.get("protocol").and_then(|v| v.parse().ok());
+                        }
+                    }
+                }
+                OP_CHUNK | OP_MESSAGE | OP_DATA_END => return None,
+                _ => {}
+            }
+            at = at.checked_add(9)?.checked_add(len)?;
+        }
+        None
     }
 
     pub fn state(&self) -> &ReadState {
@@ -276,6 +316,7 @@ impl<R: Read + Seek> LogReader<R> {
     fn loose_message(&mut self, start: u64) {
         let parsed = match crate::records::parse_record(OP_MESSAGE, &self.body) {
             Ok(Record::Message { header, data }) => frame_record(
+                self.state.protocol,
                 header.log_time,
                 header.publish_time,
                 Bytes::copy_from_slice(&data),
@@ -323,7 +364,13 @@ impl<R: Read + Seek> LogReader<R> {
 
     fn metadata(&mut self, start: u64) {
         match crate::records::parse_record(OP_METADATA, &self.body) {
-            Ok(Record::Metadata(m)) => self.state.metadata.push((m.name, m.metadata)),
+            Ok(Record::Metadata(m)) => {
+                if m.name == META_LOG {
+                    let logged = m.metadata.get("protocol").and_then(|v| v.parse().ok());
+                    self.state.protocol = logged.unwrap_or(PROTOCOL_VERSION);
+                }
+                self.state.metadata.push((m.name, m.metadata));
+            }
             Ok(_) => {}
             Err(e) => self.problem(start, format!("damaged metadata record: {e}")),
         }
@@ -331,7 +378,7 @@ impl<R: Read + Seek> LogReader<R> {
 
     fn chunk(&mut self, start: u64, len: u64) {
         let body = std::mem::take(&mut self.body);
-        let result = decode_chunk(&body);
+        let result = decode_chunk(&body, self.state.protocol);
         self.body = body;
         match result {
             Ok((records, bad)) => {
@@ -413,9 +460,26 @@ impl<R: Read + Seek> LogReader<R> {
 }
 
 /// A logged frame checked: it splits as one frame and its header is valid.
-/// `data` is shared with the rest of its chunk, not copied.
-fn frame_record(log_time: u64, publish_time: u64, data: Bytes) -> Result<LogRecord, String> {
-    let frame = Frame::from_wire(data, MAX_FRAME).map_err(|e| e.to_string())?;
+/// `data` is shared with the rest of its chunk, not copied; a frame of a
+/// protocol-1 log is rewritten in this build's protocol.
+fn frame_record(
+    protocol: u16,
+    log_time: u64,
+    publish_time: u64,
+    data: Bytes,
+) -> Result<LogRecord, String> {
+    let mut frame = Frame::from_wire(data, MAX_FRAME).map_err(|e| e.to_string())?;
+    match Layout::of_protocol(protocol) {
+        Some(Layout::Fixint) => {}
+        Some(Layout::Varint) => {
+            frame = frame_from_v1(&frame, MAX_FRAME).map_err(|e| e.to_string())?;
+        }
+        None => {
+            return Err(format!(
+                "the log is of protocol {protocol}, which this build does not read"
+            ))
+        }
+    }
     let header = frame.header().map_err(|e| e.to_string())?;
     header.validate().map_err(|e| e.to_string())?;
     Ok(LogRecord {
@@ -438,7 +502,7 @@ type ChunkContents = (Vec<LogRecord>, Vec<(usize, String)>);
 /// This is playback's hot path, so the records inside are cut out here
 /// rather than through mcap's general reader: the frames are slices of the
 /// one decompressed buffer.
-fn decode_chunk(body: &[u8]) -> Result<ChunkContents, String> {
+fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
     let Record::Chunk { header, data } = crate::records::parse_record(OP_CHUNK, body)? else {
         return Err("not a chunk".into());
     };
@@ -491,6 +555,7 @@ fn decode_chunk(body: &[u8]) -> Result<ChunkContents, String> {
                 let log_time = u64_le(&m[6..14]);
                 let publish_time = u64_le(&m[14..22]);
                 match frame_record(
+                    protocol,
                     log_time,
                     publish_time,
                     records.slice(body_at + 22..body_end),

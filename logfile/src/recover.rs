@@ -9,6 +9,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use oberon_protocol::PROTOCOL_VERSION;
+
 use crate::reader::{LogReader, Problem};
 use crate::writer::{LogWriter, WriterOptions};
 use crate::LogError;
@@ -63,7 +65,11 @@ pub fn recover(
         }
     }
     let state = reader.state().clone();
-    for (name, pairs) in state.metadata {
+    for (name, mut pairs) in state.metadata {
+        if name == crate::format::META_LOG && pairs.contains_key("protocol") {
+            // The reader gave every frame in this build's protocol.
+            pairs.insert("protocol".to_owned(), PROTOCOL_VERSION.to_string());
+        }
         writer.write_metadata(&name, pairs)?;
     }
     let mut note = BTreeMap::new();

@@ -1,4 +1,4 @@
-//! Control frames and the handshake (DESIGN.md, "Wire protocol v1").
+//! Control frames and the handshake (docs/wire-protocol.md).
 
 use bytes::BytesMut;
 use serde::{Deserialize, Serialize};
@@ -8,8 +8,9 @@ use crate::frame::{self, Frame};
 
 /// First bytes of every handshake record.
 pub const MAGIC: [u8; 4] = *b"OBRN";
-/// The protocol this build speaks.
-pub const PROTOCOL_VERSION: u16 = 1;
+/// The protocol this build speaks: 2 since the fixed-int layout
+/// (`codec`); a peer of another version is refused at the handshake.
+pub const PROTOCOL_VERSION: u16 = 2;
 
 /// What the hub does when a receiver's queue is full.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -8,6 +8,7 @@
 //! zenoh): file tools, fuzzers and other-language generators depend on it
 //! alone. The client is `oberon-client`; routing belongs to `oberon-hub`.
 
+pub mod catalogue;
 pub mod codec;
 pub mod control;
 pub mod frame;
@@ -16,6 +17,7 @@ pub mod header;
 pub mod names;
 pub mod payloads;
 pub mod topic;
+pub mod upgrade;
 pub mod zenoh_keys;
 
 pub use control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};

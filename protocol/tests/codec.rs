@@ -136,13 +136,16 @@ fn wrong_magic_and_wrong_version_are_named() {
         Err(HandshakeError::BadMagic(_))
     ));
 
-    let mut v2 = BytesMut::new();
-    oberon_protocol::control::encode_hello_with_version(&mut v2, &hello, 2).expect("enc");
-    let frame = Frame::from_wire(v2.freeze(), MAX).expect("frame");
-    assert_eq!(
-        Hello::decode(&frame),
-        Err(HandshakeError::Version { peer: 2, ours: 1 })
-    );
+    // A protocol-1 peer and a later one are both named, with our version.
+    for peer in [1, 3] {
+        let mut other = BytesMut::new();
+        oberon_protocol::control::encode_hello_with_version(&mut other, &hello, peer).expect("enc");
+        let frame = Frame::from_wire(other.freeze(), MAX).expect("frame");
+        assert_eq!(
+            Hello::decode(&frame),
+            Err(HandshakeError::Version { peer, ours: 2 })
+        );
+    }
 
     let message =
         message_frame(&header("HEADING", "sampler", None, 1), &Heading::default()).expect("enc");

@@ -1,5 +1,5 @@
 """A zenoh program that knows nothing of OberonSuite but its documented key and
-frame scheme (README: "Zenoh bridge", "Wire protocol v1").
+frame scheme (docs/wire-protocol.md, protocol 2).
 
 It subscribes to HEADING from any source, decodes the first frame by hand and
 prints it as one JSON line; then it publishes PY_NOTE (a generic string
@@ -14,33 +14,19 @@ import time
 import zenoh
 
 
-def read_varint(b, i):
-    """bincode 2 standard varint: < 251 one byte, else a marker then LE."""
-    x = b[i]
-    if x < 251:
-        return x, i + 1
-    fmt, size = {251: ("<H", 2), 252: ("<I", 4), 253: ("<Q", 8)}[x]
-    return struct.unpack_from(fmt, b, i + 1)[0], i + 1 + size
-
-
-def varint(n):
-    if n < 251:
-        return bytes([n])
-    if n < 1 << 16:
-        return bytes([251]) + struct.pack("<H", n)
-    if n < 1 << 32:
-        return bytes([252]) + struct.pack("<I", n)
-    return bytes([253]) + struct.pack("<Q", n)
+def read_u64(b, i):
+    """Protocol 2: every integer fixed-width little-endian (bincode 1 layout)."""
+    return struct.unpack_from("<Q", b, i)[0], i + 8
 
 
 def read_str(b, i):
-    n, i = read_varint(b, i)
+    n, i = read_u64(b, i)
     return b[i : i + n].decode(), i + n
 
 
 def string(s):
     data = s.encode()
-    return varint(len(data)) + data
+    return struct.pack("<Q", len(data)) + data
 
 
 def parse_frame(frame):
@@ -54,9 +40,8 @@ def parse_frame(frame):
         dest, i = read_str(h, i + 1)
     else:
         i += 1
-    seq, i = read_varint(h, i)
-    stamp, i = read_varint(h, i)
-    schema, i = read_varint(h, i)
+    seq, stamp, schema = struct.unpack_from("<QQI", h, i)
+    i += 20
     assert i == len(h), "no trailing bytes in the header"
     return name, source, dest, seq, stamp, schema, frame[6 + header_len :]
 
@@ -73,9 +58,7 @@ def build_frame(name, source, seq, schema, payload):
         string(name)
         + string(source)
         + bytes([0])  # dest: None = broadcast
-        + varint(seq)
-        + varint(time.time_ns())
-        + varint(schema)
+        + struct.pack("<QQI", seq, time.time_ns(), schema)
     )
     body = struct.pack("<H", len(header)) + header + payload
     return struct.pack("<I", len(body)) + body

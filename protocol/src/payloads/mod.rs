@@ -1,6 +1,7 @@
-//! Payload types for every message in DESIGN.md's table, their topics, and a
-//! registry that maps names and schema ids to JSON codecs (for `spy`, `pub`
-//! and log export).
+//! Payload types for every message of the suite, their topics, and the
+//! message catalogue's table: per message its payload type, publishers,
+//! nominal rate and meaning; per payload type its JSON codec, strict JSON
+//! Schema, binary layout and protocol-1 reader (see `crate::catalogue`).
 
 mod hub;
 mod map;
@@ -14,25 +15,43 @@ pub use services::*;
 pub use sonar::*;
 pub use vehicle::*;
 
+use schemars::JsonSchema;
 use serde::{de::DeserializeOwned, Serialize};
+use serde_reflection::{Format, Tracer};
 
-use crate::codec;
+use crate::catalogue::{layout, schema};
+use crate::codec::{self, Layout};
 use crate::topic::{Payload, Topic};
 
-/// Encode and decode one payload type to and from JSON, by schema.
+/// One payload type, by schema id: JSON codec, schema, layout, upgrade.
 #[derive(Debug, Clone, Copy)]
 pub struct PayloadCodec {
     pub type_name: &'static str,
+    pub version: u32,
     pub schema: u32,
     pub to_json: fn(&[u8]) -> Result<serde_json::Value, String>,
+    /// Typed by serde: an unknown, missing or mistyped field is an error
+    /// that names it.
     pub from_json: fn(serde_json::Value) -> Result<Vec<u8>, String>,
+    /// The strict JSON Schema (`catalogue::schema`).
+    pub json_schema: fn() -> serde_json::Value,
+    /// Traces the binary layout (`catalogue::layout`).
+    pub trace: fn(&mut Tracer) -> serde_reflection::Result<Format>,
+    /// Re-encodes a protocol-1 (varint) payload in this build's layout.
+    pub upgrade_v1: fn(&[u8]) -> Result<Vec<u8>, String>,
 }
 
-/// A known message: its name and payload type.
+/// A message of the catalogue.
 #[derive(Debug, Clone, Copy)]
 pub struct MessageInfo {
     pub name: &'static str,
     pub codec: PayloadCodec,
+    /// The processes that publish it (`any` where any process may).
+    pub publishers: &'static [&'static str],
+    /// Nominal rate: `30 Hz`, `per ping`, `on change`...
+    pub rate: &'static str,
+    /// What it is, in a sentence.
+    pub summary: &'static str,
 }
 
 fn to_json<T: DeserializeOwned + Serialize>(bytes: &[u8]) -> Result<serde_json::Value, String> {
@@ -45,12 +64,22 @@ fn from_json<T: DeserializeOwned + Serialize>(value: serde_json::Value) -> Resul
     codec::encode_to_vec(&typed, "payload").map_err(|e| e.to_string())
 }
 
-const fn codec_of<T: Payload>() -> PayloadCodec {
+fn upgrade_v1<T: DeserializeOwned + Serialize>(bytes: &[u8]) -> Result<Vec<u8>, String> {
+    let value: T =
+        codec::decode_exact_in(Layout::Varint, bytes, "payload").map_err(|e| e.to_string())?;
+    codec::encode_to_vec(&value, "payload").map_err(|e| e.to_string())
+}
+
+const fn codec_of<T: Payload + JsonSchema>() -> PayloadCodec {
     PayloadCodec {
         type_name: T::TYPE_NAME,
+        version: T::VERSION,
         schema: T::SCHEMA,
         to_json: to_json::<T>,
         from_json: from_json::<T>,
+        json_schema: schema::json_schema::<T>,
+        trace: layout::trace::<T>,
+        upgrade_v1: upgrade_v1::<T>,
     }
 }
 
@@ -91,49 +120,77 @@ payload_types! {
     KeyValues => "KeyValues",
 }
 
-macro_rules! topics {
-    ($($name:ident: $ty:ty),* $(,)?) => {
+macro_rules! catalogue {
+    ($($name:ident: $ty:ty, from [$($from:literal),+], $rate:literal, $summary:literal;)*) => {
         $(pub const $name: Topic<$ty> = Topic::new(stringify!($name));)*
-        /// Every message name of DESIGN.md's table with its payload type.
+        /// The catalogue: every message of the suite, with its payload type.
         pub const MESSAGES: &[MessageInfo] = &[
-            $(MessageInfo { name: stringify!($name), codec: codec_of::<$ty>() }),*
+            $(MessageInfo {
+                name: stringify!($name),
+                codec: codec_of::<$ty>(),
+                publishers: &[$($from),+],
+                rate: $rate,
+                summary: $summary,
+            }),*
         ];
     };
 }
 
-topics! {
-    SIM_TRUTH: SimTruth,
-    SIM_WORLD: SimWorld,
-    YAW_RATE: YawRate,
-    HEADING: Heading,
-    DEPTH: Depth,
-    SONAR_PING: SonarPing,
-    PRINCIPAL_RETURN: PrincipalReturn,
-    LANDMARK_OBS: LandmarkObs,
-    VSI_QUERY: VsiQuery,
-    VSI_REPLY: VsiReply,
-    PID_SETPOINT: PidSetpoint,
-    PID_GAINS: PidGains,
-    THRUSTER_CMD: ThrusterCmd,
-    PID_STATUS: PidStatus,
-    MAP_RELATIVE: MapRelative,
-    MAP_ABSOLUTE: MapAbsolute,
-    VEHICLE_POSE: VehiclePose,
-    HUB_PROCESS_JOINED: HubProcessJoined,
-    HUB_PROCESS_LEFT: HubProcessLeft,
-    HUB_STATUS: HubStatus,
-    LOGGER_STATUS: LoggerStatus,
-    PLAYBACK_STATUS: PlaybackStatus,
+catalogue! {
+    SIM_TRUTH: SimTruth, from ["sim"], "50 Hz",
+        "The vehicle's true state; only the simulation knows it.";
+    SIM_WORLD: SimWorld, from ["sim"], "1 Hz",
+        "The simulated world: pool size and point targets.";
+    YAW_RATE: YawRate, from ["sampler"], "30 Hz",
+        "The gyro's rate of turn, bias and noise included.";
+    HEADING: Heading, from ["sampler"], "30 Hz",
+        "Heading integrated from the gyro, with a standard deviation that grows with time.";
+    DEPTH: Depth, from ["sampler"], "10 Hz",
+        "Depth from the pressure sensor.";
+    SONAR_PING: SonarPing, from ["sonar"], "per ping",
+        "One ping of the scanning sonar: echo intensity along the head's bearing.";
+    PRINCIPAL_RETURN: PrincipalReturn, from ["sonar"], "per ping with a return",
+        "The strongest valid return of a ping (thesis 6.2.1).";
+    LANDMARK_OBS: LandmarkObs, from ["sonar"], "per detection",
+        "A point landmark seen by the sonar, in the vehicle frame (thesis 6.2.2).";
+    VSI_QUERY: VsiQuery, from ["any"], "on request (point to point)",
+        "Asks the VSI blackboard for the latest value of a message.";
+    VSI_REPLY: VsiReply, from ["vsi"], "on request (point to point)",
+        "The VSI's answer: the latest value, its stamp and age.";
+    PID_SETPOINT: PidSetpoint, from ["psd", "pub"], "on change",
+        "New set points for the controller; absent fields keep their value.";
+    PID_GAINS: PidGains, from ["psd", "pub"], "on change",
+        "New gains for one loop of the controller.";
+    THRUSTER_CMD: ThrusterCmd, from ["pid"], "20 Hz",
+        "Thruster demands from the controller.";
+    PID_STATUS: PidStatus, from ["pid"], "2 Hz",
+        "The controller's mode, set points, errors, outputs and waypoint.";
+    MAP_RELATIVE: MapRelative, from ["gpf"], "per projection",
+        "The relative map: every relative state before and after projection.";
+    MAP_ABSOLUTE: MapAbsolute, from ["gpf"], "per projection",
+        "An absolute map of landmarks from the GPF or the AMF.";
+    VEHICLE_POSE: VehiclePose, from ["gpf"], "per fix",
+        "The vehicle's position from the GPF or the AMF.";
+    HUB_PROCESS_JOINED: HubProcessJoined, from ["commhub"], "on join",
+        "A process joined the hub.";
+    HUB_PROCESS_LEFT: HubProcessLeft, from ["commhub"], "on leave",
+        "A process left the hub, and why.";
+    HUB_STATUS: HubStatus, from ["commhub"], "1 Hz",
+        "The hub's status: every process, its rates, drops and filters.";
+    LOGGER_STATUS: LoggerStatus, from ["logger"], "1 Hz",
+        "The logger's file, counts and write error.";
+    PLAYBACK_STATUS: PlaybackStatus, from ["play"], "1 Hz",
+        "Playback's position, rate and state.";
 }
 
 /// The payload type of a known message name.
 pub fn message_info(name: &str) -> Option<&'static MessageInfo> {
-    MESSAGES.iter().find(|m| m.name == name)
+    crate::catalogue::message(name)
 }
 
 /// The payload codec of a schema id, when this build knows the type.
 pub fn payload_codec(schema: u32) -> Option<&'static PayloadCodec> {
-    PAYLOAD_TYPES.iter().find(|c| c.schema == schema)
+    crate::catalogue::payload_type(schema)
 }
 
 /// Decodes a payload to JSON by its schema id (the name only disambiguates

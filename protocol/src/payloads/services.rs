@@ -2,55 +2,88 @@
 
 use std::collections::BTreeMap;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Ask the VSI for the latest value of a variable (a message name).
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct VsiQuery {
+    /// The message name whose latest value is wanted.
     pub variable: String,
 }
 
 /// The VSI's answer, sent point to point to the asker.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct VsiReply {
+    /// The message name asked for.
     pub variable: String,
+    /// Whether the VSI has seen it.
     pub found: bool,
-    /// The principal scalar of the value (heading, depth, rate...), NaN when none.
+    /// The principal scalar of the value (heading, depth, rate...), in the
+    /// message's own unit; NaN (null in JSON) when it has none.
+    #[schemars(extend("type" = ["number", "null"]))]
     pub value: f64,
+    /// Standard deviation of `value`, when the message carries one; else 0.
     pub sigma: f64,
-    /// Header stamp of the stored message, ns since the epoch.
+    /// Header stamp of the stored message, since the UNIX epoch.
+    #[schemars(extend("unit" = "ns"))]
     pub stamp: u64,
-    /// Seconds since the VSI received it.
+    /// Time since the VSI received it.
+    #[schemars(extend("unit" = "s"))]
     pub age: f64,
+    /// The process that published it.
     pub source: String,
+    /// Schema id of the stored payload.
     pub schema: u32,
     /// The stored payload, undecoded, for types without a principal scalar.
     pub payload: Vec<u8>,
 }
 
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+/// The logger's state.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct LoggerStatus {
+    /// The log file being written.
     pub file: String,
+    /// Messages written so far.
     pub messages: u64,
+    /// Bytes written so far.
+    #[schemars(extend("unit" = "B"))]
     pub bytes: u64,
+    /// Messages the hub dropped for the logger.
     pub drops: u64,
     /// Empty while writing works; else the write error (disk full...) that
     /// stopped the logger.
     pub error: String,
 }
 
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+/// Playback's progress.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct PlaybackStatus {
+    /// The log being played.
     pub file: String,
+    /// Log time played so far.
+    #[schemars(extend("unit" = "s"))]
     pub position_s: f64,
+    /// Log time of the whole selection.
+    #[schemars(extend("unit" = "s"))]
     pub duration_s: f64,
+    /// Speed relative to the recording (0: as fast as possible).
+    #[schemars(extend("unit" = "1"))]
     pub rate: f64,
+    /// Whether playback is paused.
     pub paused: bool,
+    /// Messages sent so far.
     pub sent: u64,
 }
 
-/// What `oberon pub` sends for a name it does not know.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// What `oberon pub --raw` sends for a name outside the catalogue.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct KeyValues {
+    /// FIELD=VALUE pairs as given, values as text.
     pub fields: BTreeMap<String, String>,
 }

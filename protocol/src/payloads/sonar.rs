@@ -1,32 +1,56 @@
 //! Sonar payloads (thesis 6.2).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One ping: echo intensity bins along the head's bearing.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct SonarPing {
-    /// Head bearing in the vehicle frame, radians.
+    /// Head bearing in the vehicle frame, anticlockwise from ahead.
+    #[schemars(extend("unit" = "rad"))]
     pub bearing: f64,
+    /// Range of the last bin.
+    #[schemars(extend("unit" = "m"))]
     pub max_range: f64,
+    /// Echo intensity per range bin, nearest first, evenly spaced to max_range.
+    #[schemars(extend("unit" = "1"))]
     pub bins: Vec<u8>,
 }
 
 /// The strongest valid return of a ping (thesis 6.2.1).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct PrincipalReturn {
+    /// Head bearing in the vehicle frame.
+    #[schemars(extend("unit" = "rad"))]
     pub bearing: f64,
+    /// Range of the return.
+    #[schemars(extend("unit" = "m"))]
     pub range: f64,
 }
 
 /// A point landmark observation (thesis 6.2.2), vehicle frame.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct LandmarkObs {
+    /// Range to the landmark.
+    #[schemars(extend("unit" = "m"))]
     pub range: f64,
+    /// Bearing in the vehicle frame, anticlockwise from ahead.
+    #[schemars(extend("unit" = "rad"))]
     pub bearing: f64,
+    /// Standard deviation of the range.
+    #[schemars(extend("unit" = "m"))]
     pub sigma_range: f64,
+    /// Standard deviation of the bearing.
+    #[schemars(extend("unit" = "rad"))]
     pub sigma_bearing: f64,
     /// The vehicle's heading estimate when the landmark was seen.
+    #[schemars(extend("unit" = "rad"))]
     pub heading: f64,
+    /// Standard deviation of that heading.
+    #[schemars(extend("unit" = "rad"))]
     pub sigma_heading: f64,
     /// Known identity, when the source has one (a sim or a labelled dataset).
     pub label: Option<u32>,
