@@ -212,7 +212,7 @@ pub fn run(args: GpfArgs) -> anyhow::Result<()> {
         }
         None => {
             let origin = "missions/pool-trial.toml (embedded)";
-            let m = parse_mission(super::launch::mission::POOL_TRIAL, origin)?;
+            let m = parse_mission(super::launch::embedded::POOL_TRIAL, origin)?;
             apply_mission_feed(&mut cfg.feed, &m, Path::new(origin))?;
         }
     }

@@ -1,8 +1,10 @@
 //! `oberon psd`: the Principal Systems Display in a browser. Prints
-//! `psd: open http://ADDR/?token=TOKEN` on stdout as its first line (the
-//! launcher shows it with the `psd |` prefix; tests read the address).
+//! `psd: open http://ADDR/?token=TOKEN` on stdout as its first line, ADDR
+//! being the address it bound (with `:0`, the port it got); the launcher
+//! shows it with the `psd |` prefix and tests read the address.
 
 use std::io::Write;
+use std::path::PathBuf;
 
 use clap::Args;
 
@@ -12,9 +14,14 @@ use super::client_args::ClientArgs;
 pub struct PsdArgs {
     #[command(flatten)]
     pub client: ClientArgs,
-    /// Where to serve the page. Any address but loopback needs --token-file.
-    #[arg(long, default_value = oberon_psd::DEFAULT_LISTEN)]
-    pub listen: String,
+    /// Where to serve the page (default: the mission's [psd].listen, else
+    /// 127.0.0.1:8080; port 0 takes a free port). Any address but loopback
+    /// needs --token-file.
+    #[arg(long)]
+    pub listen: Option<String>,
+    /// Mission file whose [psd] table to read; default: the embedded pool trial.
+    #[arg(long, env = "OBERON_MISSION")]
+    pub mission: Option<PathBuf>,
     /// Name on the bus.
     #[arg(long, default_value = "psd")]
     pub name: String,
@@ -25,9 +32,17 @@ pub fn run(args: PsdArgs) -> anyhow::Result<()> {
     // One token for the suite: the hub's, when it has one, also guards the
     // page; without one (loopback only) the display makes one up.
     let token = super::read_token(args.client.token_file.as_ref())?;
+    let listen = match args.listen {
+        Some(l) => l,
+        None => {
+            super::launch::mission::load(args.mission.as_deref())?
+                .psd
+                .listen
+        }
+    };
     let config = oberon_psd::Config {
         comms: args.client.options(&args.name)?,
-        listen: args.listen.clone(),
+        listen,
         token,
     };
     crate::runtime::block_on(async move {

@@ -1,11 +1,12 @@
-//! Starting one child: `oberon ARGS... --hub ADDR` re-executed from this
-//! binary, in its own process group (so that a terminal's Ctrl-C reaches
+//! Starting one child (`oberon ARGS... --hub ADDR` re-executed from this
+//! binary, or a mission's `command`), in its own process group (so that a terminal's Ctrl-C reaches
 //! only the launcher, which then stops everyone in order), killed by the
 //! kernel if the launcher dies, with its output lines sent to the
 //! supervisor to be printed with the child's name.
 
-use std::path::Path;
+use std::path::PathBuf;
 use std::process::{ExitStatus, Stdio};
+use std::time::Duration;
 
 use anyhow::Context;
 use tokio::io::{AsyncBufReadExt, AsyncRead, BufReader};
@@ -41,21 +42,28 @@ pub enum Event {
 pub struct Spawn<'a> {
     pub slot: usize,
     pub generation: u32,
+    pub program: PathBuf,
     pub args: Vec<String>,
+    /// Working directory; None: the launcher's.
+    pub cwd: Option<PathBuf>,
     pub env: Vec<(String, String)>,
     pub remove_env: Vec<&'a str>,
 }
 
 /// Starts the child; returns its pid. Its output and its exit arrive as
 /// events. `first_stdout`, when given, receives the first stdout line
-/// instead of the event stream (the hub's "listening on" line).
+/// instead of the event stream (the hub's "listening on" line). A child's
+/// lines all arrive before its exit (unless something it started keeps
+/// its output open).
 pub fn spawn(
-    exe: &Path,
     what: Spawn<'_>,
     events: &UnboundedSender<Event>,
     first_stdout: Option<tokio::sync::oneshot::Sender<String>>,
 ) -> anyhow::Result<u32> {
-    let mut cmd = Command::new(exe);
+    let mut cmd = Command::new(&what.program);
+    if let Some(dir) = &what.cwd {
+        cmd.current_dir(dir);
+    }
     cmd.args(&what.args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
@@ -69,27 +77,46 @@ pub fn spawn(
         cmd.env_remove(k);
     }
     sys::die_with_launcher(&mut cmd);
-    let mut child = cmd
-        .spawn()
-        .with_context(|| format!("cannot start {} {}", exe.display(), what.args.join(" ")))?;
+    let mut child = cmd.spawn().with_context(|| {
+        format!(
+            "cannot start {} {}",
+            what.program.display(),
+            what.args.join(" ")
+        )
+    })?;
     let pid = child.id().context("the child has no pid")?;
     let slot = what.slot;
+    let mut readers = Vec::new();
     if let Some(out) = child.stdout.take() {
-        tokio::spawn(forward(
+        readers.push(tokio::spawn(forward(
             out,
             slot,
             Stream::Stdout,
             events.clone(),
             first_stdout,
-        ));
+        )));
     }
     if let Some(err) = child.stderr.take() {
-        tokio::spawn(forward(err, slot, Stream::Stderr, events.clone(), None));
+        readers.push(tokio::spawn(forward(
+            err,
+            slot,
+            Stream::Stderr,
+            events.clone(),
+            None,
+        )));
     }
     let events = events.clone();
     let generation = what.generation;
     tokio::spawn(async move {
         let status = child.wait().await;
+        // Its last lines first (the summary quotes its last stderr line);
+        // a grandchild holding the pipes open must not delay the exit.
+        let drained = async {
+            for r in readers {
+                let _ = r.await;
+            }
+        };
+        let _ = tokio::time::timeout(Duration::from_millis(500), drained).await;
         let _ = events.send(Event::Exited {
             slot,
             generation,

@@ -141,6 +141,12 @@ fn check_endpoint(key: String, e: &str) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// HOST:PORT with a port in 0..=65535 (0: any free port).
+pub fn is_host_port(s: &str) -> bool {
+    s.rsplit_once(':')
+        .is_some_and(|(h, p)| !h.is_empty() && p.parse::<u16>().is_ok())
+}
+
 /// Checks every `[[machine]]` (not its files: those live on the machine
 /// that runs it, and are checked by `check_files` there).
 pub fn check_machines(ms: &[MachineSpec]) -> Result<(), Invalid> {
@@ -179,10 +185,7 @@ pub fn check_machines(ms: &[MachineSpec]) -> Result<(), Invalid> {
             }
         }
         if let Some(hub) = &m.hub {
-            let ok = hub
-                .rsplit_once(':')
-                .is_some_and(|(h, p)| !h.is_empty() && p.parse::<u16>().is_ok());
-            if !ok {
+            if !is_host_port(hub) {
                 return Err((key("hub"), format!("{hub:?} is not HOST:PORT")));
             }
         }

@@ -1,23 +1,23 @@
 //! Mission files (TOML): what the launcher starts and every process's
 //! settings. Every key is checked: an unknown key, a value of the wrong
-//! type or out of range is an error naming the file, line and key.
+//! type or out of range is an error naming the file, line and key (or the
+//! `--set KEY=VALUE` that put it there).
 //!
 //! Adding a process to a mission is one `[[process]]` table; giving it
 //! settings is one section here (a field of `Document` with its type) and
 //! one table in the file.
 
-use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
-use toml::Spanned;
 
-use super::locate::{line_col, parse_path, path_at, span_of};
-use super::machine::{check_machines, resolve_paths, MachineSpec};
-
-/// The default mission, compiled in: the thesis's pool trial.
-pub const POOL_TRIAL: &str = include_str!("../../../../../missions/pool-trial.toml");
+use super::embedded::POOL_TRIAL;
+use super::locate::{line_col, parse_path, path_at, span_of, Seg};
+use super::machine::{check_machines, is_host_port, resolve_paths, MachineSpec};
+use super::overrides::{self, Override, SetArg};
+use super::process_spec::check_processes;
+pub use super::process_spec::ProcessSpec;
 
 /// Where a mission came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -47,28 +47,70 @@ pub struct Mission {
     pub vsi: oberon_vsi::Settings,
     pub pid: oberon_pid::Settings,
     pub sonar: oberon_sonar::SonarConfig,
+    pub psd: PsdSettings,
     /// `[[machine]]`: which machine runs which groups, and its hub.
     pub machines: Vec<MachineSpec>,
-    /// The mission text, for errors found after parsing (a machine's files).
+    /// The folder relative paths of the mission start from (absolute).
+    pub base: PathBuf,
+    /// The text as written, for errors found after parsing (lines).
     pub text: String,
+    /// The text as it runs: `text` with the `--set` overrides written in.
+    pub effective: String,
+    pub overrides: Vec<Override>,
 }
 
 impl Mission {
-    /// An error at `key` of this mission, with its line.
+    /// An error at `key` of this mission, with its line (or its `--set`).
     pub fn error_at(&self, key: &str, message: String) -> MissionError {
-        error_at(&self.text, &self.origin.to_string(), key, message)
+        Locator {
+            text: &self.text,
+            file: &self.origin.to_string(),
+            overrides: &self.overrides,
+        }
+        .at(key, message)
     }
 }
 
-fn error_at(text: &str, file: &str, key: &str, message: String) -> MissionError {
-    let span = span_of(text, &parse_path(key));
-    let (line, column) = span.map(|s| line_col(text, s.start)).unzip();
-    MissionError {
-        file: file.to_owned(),
-        line,
-        column,
-        key: Some(key.to_owned()),
-        message,
+/// Names the place of an error: the `--set` that wrote the key, else the
+/// key's line in the file as written.
+struct Locator<'a> {
+    text: &'a str,
+    file: &'a str,
+    overrides: &'a [Override],
+}
+
+impl Locator<'_> {
+    fn at(&self, key: &str, message: String) -> MissionError {
+        let path = parse_path(key);
+        if let Some(o) = self.set_for(&path) {
+            return self.set_error(o, key, message);
+        }
+        let span = span_of(self.text, &path);
+        let (line, column) = span.map(|s| lines(self.text, s.start)).unzip();
+        MissionError {
+            file: self.file.to_owned(),
+            line,
+            column,
+            key: Some(key.to_owned()),
+            set: None,
+            message,
+        }
+    }
+
+    fn set_for(&self, path: &[Seg]) -> Option<&Override> {
+        // The last override of a key is the one that counts.
+        self.overrides.iter().rev().find(|o| o.covers(path))
+    }
+
+    fn set_error(&self, o: &Override, key: &str, message: String) -> MissionError {
+        MissionError {
+            file: self.file.to_owned(),
+            line: None,
+            column: None,
+            key: Some(key.to_owned()),
+            set: Some(o.key.clone()),
+            message,
+        }
     }
 }
 
@@ -93,6 +135,8 @@ struct Document {
     pid: oberon_pid::Settings,
     #[serde(default)]
     sonar: oberon_sonar::SonarConfig,
+    #[serde(default)]
+    psd: PsdSettings,
     /// Read by `oberon gpf` itself; parsed here so a bad key fails at launch.
     #[serde(default)]
     #[allow(dead_code)]
@@ -129,6 +173,12 @@ pub struct LaunchSettings {
     pub start_interval: f64,
     /// Directory handed to processes with `log_dir = true` (--log-dir wins).
     pub log_dir: String,
+    /// Where the hub listens (`--hub` and a `[[machine]]`'s `hub` win);
+    /// port 0 takes a free one. Default 127.0.0.1:7500.
+    pub hub: Option<String>,
+    /// Seconds a `command` process has to join the hub (under its name)
+    /// before the launcher warns that it never did; 0: no watch.
+    pub join_timeout: f64,
 }
 
 impl Default for LaunchSettings {
@@ -137,77 +187,39 @@ impl Default for LaunchSettings {
             stop_timeout: 3.0,
             start_interval: 0.05,
             log_dir: "logs".into(),
+            hub: None,
+            join_timeout: 10.0,
         }
     }
 }
 
-/// When a process that ended is started again.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Restart {
-    Never,
-    /// After a non-zero exit or a signal, with backoff, up to `max_restarts`.
-    OnFailure,
-}
-
-/// One `[[process]]`: a separate OS process running `oberon ARGS...`.
+/// `[psd]`: the display's own settings (`oberon psd` reads them; its
+/// `--listen` wins).
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ProcessSpec {
-    /// The label of its output lines and its row in the summary.
-    pub name: Spanned<String>,
-    /// The `oberon` subcommand and its arguments; the launcher appends
-    /// `--hub ADDR` (and `--log-dir DIR` when `log_dir = true`).
-    pub args: Spanned<Vec<String>>,
-    #[serde(default = "on_failure")]
-    pub restart: Restart,
-    #[serde(default = "five")]
-    pub max_restarts: u32,
-    /// First restart delay, seconds; doubles per consecutive failure.
-    #[serde(default = "half")]
-    pub backoff: f64,
-    #[serde(default = "ten")]
-    pub backoff_max: f64,
-    /// A group name, for starting part of a mission.
-    #[serde(default)]
-    pub group: Option<String>,
-    /// Pass `--log-dir DIR` (the logger wants it).
-    #[serde(default)]
-    pub log_dir: bool,
-    /// Pass `--mission FILE` (the logger stores the mission in its log).
-    #[serde(default)]
-    pub mission: bool,
-    /// `enabled = false` keeps the entry in the file without starting it.
-    #[serde(default = "yes")]
-    pub enabled: bool,
-    /// Extra environment variables.
-    #[serde(default)]
-    pub env: BTreeMap<String, String>,
+#[serde(deny_unknown_fields, default)]
+pub struct PsdSettings {
+    /// Where the page is served, HOST:PORT; port 0 takes a free one (the
+    /// URL it prints names the port it got).
+    pub listen: String,
 }
 
-fn on_failure() -> Restart {
-    Restart::OnFailure
-}
-fn five() -> u32 {
-    5
-}
-fn half() -> f64 {
-    0.5
-}
-fn ten() -> f64 {
-    10.0
-}
-fn yes() -> bool {
-    true
+impl Default for PsdSettings {
+    fn default() -> Self {
+        PsdSettings {
+            listen: oberon_psd::DEFAULT_LISTEN.into(),
+        }
+    }
 }
 
 /// A bad mission file: where and what.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct MissionError {
     pub file: String,
-    pub line: Option<usize>,
-    pub column: Option<usize>,
+    pub line: Option<u32>,
+    pub column: Option<u32>,
     pub key: Option<String>,
+    /// The `--set KEY` that wrote the bad value, when one did.
+    pub set: Option<String>,
     pub message: String,
 }
 
@@ -221,8 +233,11 @@ impl fmt::Display for MissionError {
             }
         }
         write!(f, ": ")?;
-        if let Some(k) = &self.key {
-            write!(f, "key `{k}`: ")?;
+        match (&self.set, &self.key) {
+            (Some(set), Some(k)) if k != set => write!(f, "--set {set}: key `{k}`: ")?,
+            (Some(set), _) => write!(f, "--set {set}: ")?,
+            (None, Some(k)) => write!(f, "key `{k}`: ")?,
+            (None, None) => {}
         }
         write!(f, "{}", self.message)
     }
@@ -232,41 +247,87 @@ impl std::error::Error for MissionError {}
 
 /// Loads the mission at `path`, or the embedded pool trial.
 pub fn load(path: Option<&Path>) -> Result<Mission, MissionError> {
+    load_with(path, &[])
+}
+
+/// Loads the mission at `path` (or the embedded one) with `--set` overrides.
+pub fn load_with(path: Option<&Path>, sets: &[SetArg]) -> Result<Mission, MissionError> {
     match path {
-        None => parse(POOL_TRIAL, Origin::Embedded),
+        None => parse_with(POOL_TRIAL, Origin::Embedded, sets),
         Some(p) => {
             let text = std::fs::read_to_string(p).map_err(|e| MissionError {
                 file: p.display().to_string(),
                 line: None,
                 column: None,
                 key: None,
+                set: None,
                 message: format!("cannot read the mission file: {e}"),
             })?;
-            parse(&text, Origin::File(p.to_owned()))
+            parse_with(&text, Origin::File(p.to_owned()), sets)
         }
     }
 }
 
 /// Parses and checks a mission text.
+#[cfg(test)]
 pub fn parse(text: &str, origin: Origin) -> Result<Mission, MissionError> {
+    parse_with(text, origin, &[])
+}
+
+/// Writes the overrides into `text`, then parses and checks the result.
+pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission, MissionError> {
     let file = origin.to_string();
-    let doc: Document = toml::from_str(text).map_err(|e| {
+    let (effective, overrides) = if sets.is_empty() {
+        (text.to_owned(), Vec::new())
+    } else {
+        match overrides::apply(text, sets) {
+            Ok(Some(applied)) => applied,
+            // Not TOML: the plain parse below names the syntax error.
+            Ok(None) => return parse_with(text, origin, &[]),
+            Err(e) => {
+                return Err(MissionError {
+                    file,
+                    line: None,
+                    column: None,
+                    key: None,
+                    set: Some(e.raw),
+                    message: e.message,
+                })
+            }
+        }
+    };
+    let locator = Locator {
+        text,
+        file: &file,
+        overrides: &overrides,
+    };
+    let doc: Document = toml::from_str(&effective).map_err(|e| {
         let span = e.span();
-        let (line, column) = span.clone().map(|s| line_col(text, s.start)).unzip();
         let key = span
-            .and_then(|s| path_at(text, s.start))
+            .clone()
+            .and_then(|s| path_at(&effective, s.start))
             .or_else(|| unknown_field(e.message()));
-        MissionError {
-            file: file.clone(),
-            line,
-            column,
-            key,
-            message: e.message().trim().to_owned(),
+        let message = e.message().trim().to_owned();
+        match key {
+            // Overrides move lines: find the key in the text as written.
+            Some(k) if !overrides.is_empty() => locator.at(&k, message),
+            key => {
+                let (line, column) = span.map(|s| lines(text, s.start)).unzip();
+                MissionError {
+                    file: file.clone(),
+                    line,
+                    column,
+                    key,
+                    set: None,
+                    message,
+                }
+            }
         }
     })?;
-    let at = |key: String, message: String| error_at(text, &file, &key, message);
+    let at = |key: String, message: String| locator.at(&key, message);
     check_info(&doc.mission).map_err(|(k, m)| at(format!("mission.{k}"), m))?;
     check_launch(&doc.launch).map_err(|(k, m)| at(format!("launch.{k}"), m))?;
+    check_psd(&doc.psd).map_err(|(k, m)| at(format!("psd.{k}"), m))?;
     check_processes(&doc.process).map_err(|(k, m)| at(k, m))?;
     check_machines(&doc.machine).map_err(|(k, m)| at(k, m))?;
     let mut machines = doc.machine;
@@ -308,9 +369,20 @@ pub fn parse(text: &str, origin: Origin) -> Result<Mission, MissionError> {
         vsi: doc.vsi,
         pid: doc.pid,
         sonar: doc.sonar,
+        psd: doc.psd,
         machines,
+        base,
         text: text.to_owned(),
+        effective,
+        overrides,
     })
+}
+
+/// 1-based line and column, as an error carries them.
+fn lines(text: &str, offset: usize) -> (u32, u32) {
+    let (l, c) = line_col(text, offset);
+    let cap = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+    (cap(l), cap(c))
 }
 
 /// "unknown field `x`, expected ..." names the key even without a span.
@@ -318,8 +390,6 @@ fn unknown_field(message: &str) -> Option<String> {
     let rest = message.split("unknown field `").nth(1)?;
     Some(rest.split('`').next()?.to_owned())
 }
-
-type Invalid = (String, String);
 
 fn check_info(m: &MissionInfo) -> Result<(), (&'static str, String)> {
     if m.name.trim().is_empty() {
@@ -355,63 +425,26 @@ fn check_launch(l: &LaunchSettings) -> Result<(), (&'static str, String)> {
     if l.log_dir.is_empty() {
         return Err(("log_dir", "must not be empty".into()));
     }
+    if let Some(hub) = &l.hub {
+        if !is_host_port(hub) {
+            return Err(("hub", format!("{hub:?} is not HOST:PORT")));
+        }
+    }
+    if !(l.join_timeout.is_finite() && l.join_timeout >= 0.0) {
+        return Err((
+            "join_timeout",
+            "must be a number of seconds >= 0 (0: no watch)".into(),
+        ));
+    }
     Ok(())
 }
 
-/// Subcommands a mission may not start: the launcher starts the hub itself.
-const NOT_A_PROCESS: &[&str] = &["launch", "hub"];
-
-fn check_processes(ps: &[ProcessSpec]) -> Result<(), Invalid> {
-    for (i, p) in ps.iter().enumerate() {
-        let key = |k: &str| format!("process[{i}].{k}");
-        let name = p.name.get_ref();
-        if !oberon_protocol::names::is_process_name(name) || name == "commhub" {
-            return Err((
-                key("name"),
-                format!("{name:?} is not a process name ([a-z0-9_-]{{1,32}}, not commhub)"),
-            ));
-        }
-        if let Some(j) = ps[..i].iter().position(|q| q.name.get_ref() == name) {
-            return Err((
-                key("name"),
-                format!("{name:?} is already the name of process[{j}]"),
-            ));
-        }
-        match p.args.get_ref().first() {
-            None => return Err((key("args"), "must name an oberon subcommand".into())),
-            Some(cmd) if NOT_A_PROCESS.contains(&cmd.as_str()) => {
-                return Err((
-                    key("args"),
-                    format!("`{cmd}` cannot be a mission process (the launcher runs the hub)"),
-                ))
-            }
-            Some(_) => {}
-        }
-        if !(p.backoff.is_finite() && p.backoff > 0.0) {
-            return Err((
-                key("backoff"),
-                "must be a positive number of seconds".into(),
-            ));
-        }
-        if !(p.backoff_max.is_finite() && p.backoff_max >= p.backoff) {
-            return Err((key("backoff_max"), "must be a number >= backoff".into()));
-        }
-        if let Some(g) = &p.group {
-            if !oberon_protocol::names::is_process_name(g) {
-                return Err((
-                    key("group"),
-                    format!("{g:?} is not a name ([a-z0-9_-]{{1,32}})"),
-                ));
-            }
-        }
-        for k in p.env.keys() {
-            if k.is_empty() || k.contains('=') || k.contains('\0') {
-                return Err((
-                    key("env"),
-                    format!("{k:?} is not an environment variable name"),
-                ));
-            }
-        }
+fn check_psd(p: &PsdSettings) -> Result<(), (&'static str, String)> {
+    if !is_host_port(&p.listen) {
+        return Err((
+            "listen",
+            format!("{:?} is not HOST:PORT (port 0: any free port)", p.listen),
+        ));
     }
     Ok(())
 }

@@ -1,13 +1,21 @@
 //! `oberon launch`: runs a mission (as MOOS's pAntler does): the hub, then
-//! every process of the mission file, each a separate OS process
-//! re-executing this binary; their output prefixed with their names;
-//! restarts per policy; a summary at the end.
+//! every process of the mission file, each a separate OS process (this
+//! binary re-executed, or any program the mission names); their output
+//! prefixed with their names; restarts per policy; a summary at the end.
+//! `--set KEY=VALUE` overrides a key of the mission for one run; `--check`
+//! prints the mission as it would run and starts nothing.
 
 mod child;
+mod effective;
+pub mod embedded;
+mod joins;
 pub mod locate;
 pub mod machine;
 pub mod mission;
+mod overrides;
 mod process_args;
+pub mod process_spec;
+mod program;
 mod summary;
 mod supervisor;
 mod sys;
@@ -32,7 +40,8 @@ pub struct LaunchArgs {
     #[arg(long)]
     pub log_dir: Option<PathBuf>,
     /// The address the hub listens on and every child is given (default:
-    /// the --only machine's `hub`, else 127.0.0.1:7500).
+    /// the --only machine's `hub`, else [launch].hub, else 127.0.0.1:7500;
+    /// port 0 takes a free port).
     #[arg(long, env = "OBERON_HUB")]
     pub hub: Option<String>,
     /// Token file for the hub (needed to listen off loopback); handed to
@@ -44,12 +53,26 @@ pub struct LaunchArgs {
     /// starts.
     #[arg(long)]
     pub only: Option<String>,
+    /// Set a mission key for this run, checked as if the file said it
+    /// (repeatable): psd.listen=127.0.0.1:0, mission.time_scale=4,
+    /// process.sim.enabled=false, process[2].env.RUST_LOG=debug. VALUE is
+    /// a TOML value, or else a string.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = overrides::parse_arg)]
+    pub set: Vec<overrides::SetArg>,
+    /// Print the mission as it will run (overrides applied, each process's
+    /// command line) and exit without starting anything; the exit status
+    /// says whether the mission is good.
+    #[arg(long)]
+    pub check: bool,
 }
 
 pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("launch");
-    let mut mission = mission::load(args.mission.as_deref())?;
+    let mut mission = mission::load_with(args.mission.as_deref(), &args.set)?;
     let machine = select(&mut mission, args.only.as_deref())?;
+    let exe = std::env::current_exe().context("cannot find the oberon binary to re-execute")?;
+    // Every program is found before anything starts.
+    let programs = program::resolve_all(&mission, &exe)?;
     let mission_path = match &args.mission {
         Some(p) => Some(
             std::fs::canonicalize(p)
@@ -69,25 +92,6 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         .log_dir
         .clone()
         .unwrap_or_else(|| PathBuf::from(&mission.launch.log_dir));
-    if mission.processes.iter().any(|p| p.enabled && p.log_dir) {
-        std::fs::create_dir_all(&log_dir)
-            .with_context(|| format!("cannot create the log directory {}", log_dir.display()))?;
-    }
-    let log_dir = std::fs::canonicalize(&log_dir).unwrap_or(log_dir);
-    let wants_mission = mission.processes.iter().any(|p| p.enabled && p.mission);
-    let mission_file = match (&mission_path, wants_mission) {
-        (Some(p), _) => Some(p.clone()),
-        (None, false) => None,
-        (None, true) => {
-            // The embedded mission has no file: keep a copy with the logs.
-            std::fs::create_dir_all(&log_dir)
-                .with_context(|| format!("cannot create {}", log_dir.display()))?;
-            let copy = log_dir.join("pool-trial.toml");
-            std::fs::write(&copy, mission::POOL_TRIAL)
-                .with_context(|| format!("cannot write {}", copy.display()))?;
-            Some(copy)
-        }
-    };
     let token_file = args
         .token_file
         .clone()
@@ -102,11 +106,49 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let exe = std::env::current_exe().context("cannot find the oberon binary to re-execute")?;
     let hub = match (&args.hub, machine.as_ref().and_then(|m| m.hub.clone())) {
         (Some(h), _) => h.clone(),
         (None, Some(h)) => h,
-        (None, None) => oberon_protocol::DEFAULT_HUB.to_owned(),
+        (None, None) => mission
+            .launch
+            .hub
+            .clone()
+            .unwrap_or_else(|| oberon_protocol::DEFAULT_HUB.to_owned()),
+    };
+    if args.check {
+        let plan = effective::Check {
+            mission: &mission,
+            programs: &programs,
+            hub: &hub,
+            token_file: token_file.as_ref().map(|(p, _)| p.as_path()),
+            log_dir: &log_dir,
+            duration,
+        };
+        print!("{}", plan.render());
+        return Ok(());
+    }
+    let wants_log_dir = mission.processes.iter().any(|p| p.enabled && p.log_dir);
+    if wants_log_dir {
+        std::fs::create_dir_all(&log_dir)
+            .with_context(|| format!("cannot create the log directory {}", log_dir.display()))?;
+    }
+    let log_dir = std::fs::canonicalize(&log_dir).unwrap_or(log_dir);
+    // With overrides the processes read the mission as it runs, not the file.
+    let written = effective::File::write(&mission)?;
+    let wants_mission = mission.processes.iter().any(|p| p.enabled && p.mission);
+    let (mission_path, mission_file) = match (&written, mission_path, wants_mission) {
+        (Some(w), _, _) => (Some(w.path().to_owned()), Some(w.path().to_owned())),
+        (None, Some(p), _) => (Some(p.clone()), Some(p)),
+        (None, None, false) => (None, None),
+        (None, None, true) => {
+            // The embedded mission has no file: keep a copy with the logs.
+            std::fs::create_dir_all(&log_dir)
+                .with_context(|| format!("cannot create {}", log_dir.display()))?;
+            let copy = log_dir.join("pool-trial.toml");
+            std::fs::write(&copy, embedded::POOL_TRIAL)
+                .with_context(|| format!("cannot write {}", copy.display()))?;
+            (None, Some(copy))
+        }
     };
     let hub_zenoh = machine
         .as_ref()
@@ -118,6 +160,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         hub,
         hub_zenoh,
         mission,
+        programs,
         mission_path,
         mission_file,
         token_file,
@@ -126,6 +169,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
     };
     let report =
         crate::runtime::block_on(supervisor::run(plan, crate::runtime::shutdown_signal()))??;
+    drop(written);
     print!("{}", report.render());
     let failures = report.failures();
     anyhow::ensure!(

@@ -78,6 +78,8 @@ pub struct Report {
     pub log_dir: Option<PathBuf>,
     pub logger: Option<LoggerStatus>,
     pub first_error: Option<(String, String)>,
+    /// What went wrong without failing (a program that never joined).
+    pub warnings: Vec<String>,
 }
 
 impl Report {
@@ -159,6 +161,9 @@ impl Report {
             (None, None) => {
                 let _ = writeln!(o, "log: none (no process of this mission writes one)");
             }
+        }
+        for w in &self.warnings {
+            let _ = writeln!(o, "warning: {w}");
         }
         if let Some((who, what)) = &self.first_error {
             let _ = writeln!(o, "first error: [{who}] {what}");

@@ -1,7 +1,8 @@
 //! Process supervision: start the hub, wait until it accepts, start each
 //! process in order, print their output with their names, restart per
 //! policy, end on the duration or a signal, stop everyone gracefully
-//! (SIGTERM, then SIGKILL after a timeout; the hub last).
+//! (SIGTERM, then SIGKILL after a timeout; the hub last). A `command`
+//! that has not joined the hub after `join_timeout` is warned about.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -13,7 +14,10 @@ use tokio::sync::mpsc::{unbounded_channel, UnboundedReceiver, UnboundedSender};
 use tokio::time::Instant;
 
 use super::child::{self, Event, Spawn, Stream};
-use super::mission::{Mission, ProcessSpec, Restart};
+use super::joins::Joins;
+use super::mission::{Mission, ProcessSpec};
+use super::process_spec::Restart;
+use super::program::{Context as Cx, Program};
 use super::summary::{self, Report, Row};
 use super::sys;
 
@@ -26,7 +30,10 @@ pub struct Plan {
     /// `oberon hub` arguments of this machine's zenoh bridge (none: no bridge).
     pub hub_zenoh: Vec<String>,
     pub mission: Mission,
-    /// Absolute path handed to children; None for the embedded mission.
+    /// What each of `mission.processes` runs (None: disabled).
+    pub programs: Vec<Option<Program>>,
+    /// OBERON_MISSION (absolute): the file, or the file as it runs with
+    /// `--set` overrides written in; None for the embedded mission.
     pub mission_path: Option<PathBuf>,
     /// A file holding the mission text, for processes with `mission = true`
     /// (the mission path, or the embedded mission written to the log dir).
@@ -45,12 +52,28 @@ enum State {
     Ended { how: String, failed: bool },
 }
 
+/// Whether a `command` process has joined the hub since its last start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Join {
+    /// Not a `command`, or no watch (`join_timeout = 0`).
+    Unwatched,
+    Waiting {
+        until: Instant,
+    },
+    Joined,
+    /// The timeout passed: warned.
+    Missed,
+}
+
 #[derive(Debug)]
 struct Slot {
     name: String,
     spec: Option<ProcessSpec>,
-    args: Vec<String>,
+    program: Program,
     state: State,
+    join: Join,
+    /// Its latest non-empty stderr line since its last start.
+    last_stderr: Option<String>,
     generation: u32,
     restarts: u32,
     consecutive_failures: u32,
@@ -73,6 +96,8 @@ enum Wake {
     Signal,
     Deadline,
     RestartDue,
+    Joined(String),
+    JoinDue,
 }
 
 /// How long a process must have run for its next failure to count as new
@@ -89,6 +114,8 @@ pub struct Supervisor {
     width: usize,
     hub_addr: String,
     stopping: bool,
+    joins: Option<Joins>,
+    warnings: Vec<String>,
 }
 
 impl std::fmt::Debug for Supervisor {
@@ -105,35 +132,38 @@ pub async fn run(
     shutdown: impl std::future::Future<Output = ()>,
 ) -> anyhow::Result<Report> {
     let (tx, mut rx) = unbounded_channel();
-    let mut slots = vec![Slot {
-        name: "commhub".into(),
-        spec: None,
-        args: hub_args(&plan, &plan.hub),
+    let slot = |name: String, spec: Option<ProcessSpec>, program: Program| Slot {
+        name,
+        spec,
+        program,
         state: State::Ended {
             how: "not started".into(),
             failed: false,
         },
+        join: Join::Unwatched,
+        last_stderr: None,
         generation: 0,
         restarts: 0,
         consecutive_failures: 0,
         gave_up: false,
         pids: Vec::new(),
-    }];
-    for p in plan.mission.processes.iter().filter(|p| p.enabled) {
-        slots.push(Slot {
-            name: p.name.get_ref().clone(),
-            spec: Some(p.clone()),
-            args: p.args.get_ref().clone(),
-            state: State::Ended {
-                how: "not started".into(),
-                failed: false,
-            },
-            generation: 0,
-            restarts: 0,
-            consecutive_failures: 0,
-            gave_up: false,
-            pids: Vec::new(),
-        });
+    };
+    let hub = Program {
+        path: plan.exe.clone(),
+        args: hub_args(&plan, &plan.hub),
+        cwd: None,
+        oberon: false,
+        shown: "oberon".into(),
+    };
+    let mut slots = vec![slot("commhub".into(), None, hub)];
+    for (p, program) in plan.mission.processes.iter().zip(&plan.programs) {
+        if let (true, Some(program)) = (p.enabled, program) {
+            slots.push(slot(
+                p.name.get_ref().clone(),
+                Some(p.clone()),
+                program.clone(),
+            ));
+        }
     }
     let width = slots.iter().map(|s| s.name.len()).max().unwrap_or(7);
     let mut sup = Supervisor {
@@ -144,6 +174,8 @@ pub async fn run(
         first_error: None,
         width,
         stopping: false,
+        joins: None,
+        warnings: Vec::new(),
     };
     let info = &sup.plan.mission.info;
     sup.say(&format!(
@@ -205,41 +237,28 @@ impl Supervisor {
         {
             self.first_error = Some((name.clone(), text.to_owned()));
         }
+        if stream == Stream::Stderr && !text.trim().is_empty() {
+            self.slots[slot].last_stderr = Some(text.to_owned());
+        }
     }
 
-    fn child_env(&self, slot: &Slot) -> (Vec<(String, String)>, Vec<&'static str>) {
-        let mut env = vec![("OBERON_HUB".to_owned(), self.hub_addr.clone())];
-        let mut remove = Vec::new();
-        match &self.plan.token_file {
-            Some((path, _)) => env.push(("OBERON_TOKEN_FILE".into(), path.display().to_string())),
-            None => remove.push("OBERON_TOKEN_FILE"),
+    /// How a failure reads in the summary: the exit and the process's own
+    /// last word on stderr.
+    fn failure(&self, index: usize, what: &str) -> String {
+        match &self.slots[index].last_stderr {
+            Some(line) => format!("{what}; its last stderr line: {}", line.trim()),
+            None => format!("{what} (nothing on stderr)"),
         }
-        match &self.plan.mission_path {
-            Some(p) => env.push(("OBERON_MISSION".into(), p.display().to_string())),
-            None => remove.push("OBERON_MISSION"),
-        }
-        if let Some(spec) = &slot.spec {
-            env.extend(spec.env.iter().map(|(k, v)| (k.clone(), v.clone())));
-        }
-        (env, remove)
     }
 
-    fn child_args(&self, slot: &Slot) -> Vec<String> {
-        let mut args = slot.args.clone();
-        if let Some(spec) = &slot.spec {
-            if !args.iter().any(|a| a == "--hub" || a.starts_with("--hub=")) {
-                args.extend(["--hub".into(), self.hub_addr.clone()]);
-            }
-            if spec.log_dir && !args.iter().any(|a| a == "--log-dir") {
-                args.extend(["--log-dir".into(), self.plan.log_dir.display().to_string()]);
-            }
-            if spec.mission && !args.iter().any(|a| a == "--mission") {
-                if let Some(path) = &self.plan.mission_file {
-                    args.extend(["--mission".into(), path.display().to_string()]);
-                }
-            }
+    fn context(&self) -> Cx<'_> {
+        Cx {
+            hub: &self.hub_addr,
+            token_file: self.plan.token_file.as_ref().map(|(p, _)| p.as_path()),
+            mission_path: self.plan.mission_path.as_deref(),
+            mission_file: self.plan.mission_file.as_deref(),
+            log_dir: &self.plan.log_dir,
         }
-        args
     }
 
     fn start(
@@ -247,28 +266,43 @@ impl Supervisor {
         index: usize,
         first: Option<tokio::sync::oneshot::Sender<String>>,
     ) -> anyhow::Result<u32> {
-        let (env, remove_env) = self.child_env(&self.slots[index]);
-        let args = self.child_args(&self.slots[index]);
+        let cx = self.context();
+        let slot = &self.slots[index];
+        let (args, (env, remove_env)) = match &slot.spec {
+            Some(spec) => (slot.program.argv(spec, &cx), slot.program.env(spec, &cx)),
+            // The hub: its arguments name everything it needs.
+            None => (slot.program.args.clone(), (Vec::new(), Vec::new())),
+        };
+        let join_timeout = self.plan.mission.launch.join_timeout;
         let slot = &mut self.slots[index];
         slot.generation += 1;
         let what = Spawn {
             slot: index,
             generation: slot.generation,
+            program: slot.program.path.clone(),
             args: args.clone(),
+            cwd: slot.program.cwd.clone(),
             env,
             remove_env,
         };
-        let pid = child::spawn(&self.plan.exe, what, &self.tx, first)?;
-        slot.state = State::Running {
-            pid,
-            since: Instant::now(),
-        };
+        let pid = child::spawn(what, &self.tx, first)?;
+        let now = Instant::now();
+        slot.state = State::Running { pid, since: now };
         slot.pids.push(pid);
+        slot.last_stderr = None;
+        if !slot.program.oberon && slot.spec.is_some() && join_timeout > 0.0 {
+            slot.join = Join::Waiting {
+                until: now + Duration::from_secs_f64(join_timeout),
+            };
+        }
         let name = slot.name.clone();
-        self.say(&format!(
-            "started {name} (pid {pid}): oberon {}",
-            args.join(" ")
-        ));
+        let shown = slot.program.shown.clone();
+        let mut line = format!("started {name} (pid {pid}): {shown}");
+        for a in &args {
+            line.push(' ');
+            line.push_str(a);
+        }
+        self.say(&line);
         Ok(pid)
     }
 
@@ -306,8 +340,16 @@ impl Supervisor {
         // kernel accepts connections to it, even before its first accept().
         self.hub_addr = addr.clone();
         // A restarted hub must come back on the same address.
-        self.slots[HUB].args = hub_args(&self.plan, &addr);
+        self.slots[HUB].program.args = hub_args(&self.plan, &addr);
         self.say(&format!("hub listening on {addr}"));
+        let watched = self
+            .slots
+            .iter()
+            .any(|s| s.spec.is_some() && !s.program.oberon);
+        if watched && self.plan.mission.launch.join_timeout > 0.0 {
+            let token = self.plan.token_file.as_ref().and_then(|(_, t)| t.clone());
+            self.joins = Some(Joins::watch(&addr, token));
+        }
         Ok(())
     }
 
@@ -378,10 +420,21 @@ impl Supervisor {
                     _ => None,
                 })
                 .min();
+            let join_due = self
+                .slots
+                .iter()
+                .filter(|s| s.pid().is_some())
+                .filter_map(|s| match s.join {
+                    Join::Waiting { until } => Some(until),
+                    _ => None,
+                })
+                .min();
             let wake = tokio::select! {
                 _ = shutdown.as_mut() => Wake::Signal,
                 _ = sleep_opt(deadline) => Wake::Deadline,
                 _ = sleep_opt(restart_due) => Wake::RestartDue,
+                _ = sleep_opt(join_due) => Wake::JoinDue,
+                name = next_join(&mut self.joins) => Wake::Joined(name),
                 ev = rx.recv() => match ev {
                     Some(ev) => Wake::Event(ev),
                     None => return "internal: event channel closed".into(),
@@ -400,7 +453,40 @@ impl Supervisor {
                 }
                 Wake::Event(ev) => self.on_event(ev),
                 Wake::RestartDue => self.restart_due(),
+                Wake::Joined(name) => self.joined(&name),
+                Wake::JoinDue => self.join_due(),
             }
+        }
+    }
+
+    fn joined(&mut self, name: &str) {
+        let Some(i) = self.slots.iter().position(|s| s.name == name) else {
+            return;
+        };
+        if self.slots[i].join == Join::Missed {
+            self.say(&format!("{name} joined the hub after all"));
+        }
+        if self.slots[i].join != Join::Unwatched {
+            self.slots[i].join = Join::Joined;
+        }
+    }
+
+    fn join_due(&mut self) {
+        let now = Instant::now();
+        let timeout = fmt_secs(self.plan.mission.launch.join_timeout);
+        for i in 0..self.slots.len() {
+            let s = &mut self.slots[i];
+            let Some(pid) = s.pid() else { continue };
+            if !matches!(s.join, Join::Waiting { until } if until <= now) {
+                continue;
+            }
+            s.join = Join::Missed;
+            let msg = format!(
+                "{} (pid {pid}) has not joined the hub within {timeout} s: it should connect to OBERON_HUB={} as OBERON_NAME={}",
+                s.name, self.hub_addr, s.name
+            );
+            self.say(&format!("warning: {msg}"));
+            self.warnings.push(msg);
         }
     }
 
@@ -464,8 +550,8 @@ impl Supervisor {
             self.say(&format!(
                 "{name} {how} ({level}; restart = never or a clean exit: not restarted)"
             ));
-            if failed {
-                self.first_error.get_or_insert((name, how));
+            if failed && self.first_error.is_none() {
+                self.first_error = Some((name, self.failure(index, &how)));
             }
             return;
         }
@@ -476,7 +562,9 @@ impl Supervisor {
             s.gave_up = true;
             let msg = format!("{name} {how}; it was restarted {max} times already: giving up");
             self.say(&msg);
-            self.first_error.get_or_insert((name, msg));
+            if self.first_error.is_none() {
+                self.first_error = Some((name, self.failure(index, &msg)));
+            }
             return;
         }
         let delay = (backoff * 2f64.powi(s.consecutive_failures.min(16) as i32)).min(backoff_max);
@@ -495,6 +583,7 @@ impl Supervisor {
     /// last started first; the hub last of all.
     async fn stop_all(&mut self, rx: &mut UnboundedReceiver<Event>) {
         self.stopping = true;
+        self.joins = None;
         for s in self.slots.iter_mut() {
             if matches!(s.state, State::Waiting { .. }) {
                 s.state = State::Ended {
@@ -565,11 +654,14 @@ impl Supervisor {
                     .hub
                     .as_ref()
                     .and_then(|h| h.processes.iter().find(|p| p.name == s.name));
-                let (how, failed) = match &s.state {
+                let (mut how, failed) = match &s.state {
                     State::Ended { how, failed } => (how.clone(), *failed),
                     State::Running { .. } => ("still running".into(), true),
                     State::Waiting { .. } => ("waiting to restart".into(), false),
                 };
+                if matches!(s.join, Join::Waiting { .. } | Join::Missed) && !s.pids.is_empty() {
+                    how.push_str(" (never joined the hub)");
+                }
                 Row {
                     name: s.name.clone(),
                     pids: s.pids.clone(),
@@ -598,6 +690,7 @@ impl Supervisor {
             log_dir: logger.then(|| self.plan.log_dir.clone()),
             logger: fetched.logger,
             first_error: self.first_error.clone(),
+            warnings: self.warnings.clone(),
         }
     }
 }
@@ -610,6 +703,14 @@ fn hub_args(plan: &Plan, listen: &str) -> Vec<String> {
     }
     args.extend(plan.hub_zenoh.iter().cloned());
     args
+}
+
+/// The next name the join watcher saw; pending without a watcher.
+async fn next_join(joins: &mut Option<Joins>) -> String {
+    match joins {
+        Some(j) => j.next().await,
+        None => std::future::pending().await,
+    }
 }
 
 async fn sleep_opt(at: Option<Instant>) {
