@@ -36,11 +36,19 @@ pub struct Launch {
 impl Launch {
     /// `oberon launch ARGS... --hub 127.0.0.1:<free port>`.
     pub fn start(args: &[&str]) -> Launch {
-        let hub = format!("127.0.0.1:{}", free_port());
-        let mut child = Command::new(OBERON)
-            .arg("launch")
-            .args(args)
-            .args(["--hub", &hub])
+        Launch::start_on(args, Some(&format!("127.0.0.1:{}", free_port())))
+    }
+
+    /// `oberon launch ARGS...` with `--hub HUB`, or without (the mission's
+    /// hub); a hub on port 0 is learnt from `wait_hub`.
+    pub fn start_on(args: &[&str], hub: Option<&str>) -> Launch {
+        let mut cmd = Command::new(OBERON);
+        cmd.arg("launch").args(args).env_remove("OBERON_HUB");
+        if let Some(h) = hub {
+            cmd.args(["--hub", h]);
+        }
+        let hub = hub.unwrap_or(":0").to_owned();
+        let mut child = cmd
             .env("RUST_LOG", "warn")
             .env_remove("OBERON_MISSION")
             .stdin(Stdio::null())
@@ -103,10 +111,17 @@ impl Launch {
         }
     }
 
-    /// Waits until the hub listens.
+    /// Waits until the hub listens (and learns its port if it was 0).
     pub fn wait_hub(&mut self) {
         let want = format!("hub listening on {}", self.hub);
-        self.wait_line("the hub", Duration::from_secs(20), |l| l.contains(&want));
+        let any = self.hub.ends_with(":0");
+        let line = self.wait_line("the hub", Duration::from_secs(20), |l| {
+            l.contains(&want) || (any && l.contains("hub listening on "))
+        });
+        if any {
+            let addr = line.split("hub listening on ").nth(1).unwrap_or_default();
+            self.hub = addr.trim().to_owned();
+        }
     }
 
     /// The pid the launcher reported for the latest start of `name`.

@@ -6,7 +6,7 @@
 
 use std::ffi::OsString;
 use std::os::unix::fs::PermissionsExt;
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
 use super::mission::{Mission, MissionError};
 use super::process_spec::{ProcessSpec, Run};
@@ -165,7 +165,12 @@ fn resolve(
 /// `path_var` as a shell would.
 fn find(program: &str, base: &Path, path_var: Option<&std::ffi::OsStr>) -> Result<PathBuf, String> {
     if program.contains('/') {
-        let path = base.join(program);
+        // `./x` is `x`: keep the `.` out of the path shown and run.
+        let rel: PathBuf = Path::new(program)
+            .components()
+            .filter(|c| *c != Component::CurDir)
+            .collect();
+        let path = base.join(rel);
         return executable(&path).map(|()| path);
     }
     // An empty entry would mean the launcher's own folder: skip it.

@@ -659,7 +659,7 @@ impl Supervisor {
                     State::Running { .. } => ("still running".into(), true),
                     State::Waiting { .. } => ("waiting to restart".into(), false),
                 };
-                if matches!(s.join, Join::Waiting { .. } | Join::Missed) && !s.pids.is_empty() {
+                if s.join == Join::Missed {
                     how.push_str(" (never joined the hub)");
                 }
                 Row {

@@ -1,0 +1,422 @@
+//! End to end: missions launch any program (`command`), launch-time
+//! `--set` overrides, `--check`, ports 0, and the Python example. Every
+//! test runs the real `oberon launch` on ports it picks.
+
+mod suite_support;
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Duration;
+
+use oberon_protocol::{Comms, Options, Topic};
+use suite_support::{free_port, mission, Launch, OBERON};
+
+/// A folder of its own for a test's mission files; removed on drop.
+struct Dir(PathBuf);
+
+impl Dir {
+    fn new(tag: &str) -> Dir {
+        let d = std::env::temp_dir().join(format!("oberon-launch-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).expect("temp dir");
+        Dir(d)
+    }
+
+    fn write(&self, name: &str, text: &str) -> String {
+        let path = self.0.join(name);
+        std::fs::write(&path, text).expect("write");
+        path.display().to_string()
+    }
+}
+
+impl Drop for Dir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn chmod(path: &Path, mode: u32) {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).expect("chmod");
+}
+
+/// `oberon launch ARGS...` run to its end (it must end by itself quickly).
+fn launch_output(args: &[&str]) -> Output {
+    Command::new(OBERON)
+        .arg("launch")
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .env_remove("OBERON_HUB")
+        .env_remove("OBERON_MISSION")
+        .output()
+        .expect("run oberon launch")
+}
+
+fn text(out: &[u8]) -> String {
+    String::from_utf8_lossy(out).into_owned()
+}
+
+/// The summary row of `name`: the name, then its pids (not `|`, as in the
+/// process's own prefixed lines).
+fn row<'a>(out: &'a str, name: &str) -> &'a str {
+    out.lines()
+        .find(|l| {
+            let mut words = l.split_whitespace();
+            l.starts_with(name) && words.next() == Some(name) && words.next() != Some("|")
+        })
+        .unwrap_or_else(|| panic!("no summary row for {name}:\n{out}"))
+}
+
+const HEAD: &str = "[mission]\nname = \"t\"\nduration = 20.0\n\n[launch]\nstop_timeout = 1.0\nstart_interval = 0.0\n";
+
+#[test]
+fn a_missing_or_unexecutable_command_is_refused_at_load_and_nothing_starts() {
+    let dir = Dir::new("bad-command");
+    let hub = format!("127.0.0.1:{}", free_port());
+    let mission = dir.write(
+        "m.toml",
+        &format!("{HEAD}\n[[process]]\nname = \"sim\"\nargs = [\"sim\"]\n\n[[process]]\nname = \"mine\"\ncommand = [\"./tools/mine.sh\", \"--fast\"]\n"),
+    );
+    let want = format!("{mission}:15:12: key `process[1].command[0]`");
+    for check in [false, true] {
+        let mut args = vec![mission.as_str(), "--hub", &hub];
+        if check {
+            args.push("--check");
+        }
+        let out = launch_output(&args);
+        let err = text(&out.stderr);
+        assert!(!out.status.success(), "{err}");
+        assert!(err.contains(&want), "--check {check}: {err}");
+        assert!(err.contains("tools/mine.sh: No such file"), "{err}");
+        assert!(
+            !text(&out.stdout).contains("started"),
+            "{}",
+            text(&out.stdout)
+        );
+    }
+    // Nothing listens: the hub never started.
+    assert!(std::net::TcpStream::connect(&hub).is_err());
+
+    // There but not executable.
+    std::fs::create_dir_all(dir.0.join("tools")).expect("dir");
+    let script = dir.0.join("tools/mine.sh");
+    std::fs::write(&script, "#!/bin/sh\nexit 0\n").expect("write");
+    chmod(&script, 0o644);
+    let out = launch_output(&[&mission, "--hub", &hub]);
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(&want) && err.contains("is not executable (mode 644"),
+        "{err}"
+    );
+    assert!(!text(&out.stdout).contains("started"));
+    // Executable: the mission checks.
+    chmod(&script, 0o755);
+    let out = launch_output(&[&mission, "--hub", &hub, "--check"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains(&format!("{} --fast", script.display())),
+        "{}",
+        text(&out.stdout)
+    );
+
+    // A program not on PATH, and both args and command.
+    let mission = dir.write(
+        "m2.toml",
+        &format!("{HEAD}\n[[process]]\nname = \"mine\"\ncommand = [\"no-such-program-oberon\"]\n"),
+    );
+    let err = text(&launch_output(&[&mission, "--hub", &hub]).stderr);
+    assert!(
+        err.contains(&format!("{mission}:11:12: key `process[0].command[0]`"))
+            && err.contains("`no-such-program-oberon` is not an executable in any of the"),
+        "{err}"
+    );
+    let mission = dir.write(
+        "m3.toml",
+        &format!("{HEAD}\n[[process]]\nname = \"mine\"\nargs = [\"sim\"]\ncommand = [\"sh\"]\n"),
+    );
+    let err = text(&launch_output(&[&mission, "--hub", &hub]).stderr);
+    assert!(
+        err.contains(&format!("{mission}:12:1: key `process[0].command`"))
+            && err.contains("not both"),
+        "{err}"
+    );
+}
+
+/// A `command` that prints what the launcher handed it: its environment
+/// and lines of the mission file it was given.
+const PROBE: &str = r#"
+[[process]]
+name = "probe"
+command = ["sh", "-c", "echo name=$OBERON_NAME hub=$OBERON_HUB greeting=$GREETING; grep -E '^(time_scale|truth_rate)' \"$OBERON_MISSION\"; pwd"]
+restart = "never"
+env = { GREETING = "hi" }
+
+[sim]
+truth_rate = 50.0
+"#;
+
+#[test]
+fn set_reaches_the_processes_and_an_unknown_key_is_refused() {
+    let dir = Dir::new("set");
+    let mission = dir.write(
+        "m.toml",
+        &format!("[mission]\nname = \"t\"\nduration = 20.0\ntime_scale = 1.0\n\n[launch]\nstop_timeout = 1.0\njoin_timeout = 0.0\n{PROBE}"),
+    );
+    let mission_text = std::fs::read_to_string(&mission).expect("read");
+    let sets = [
+        "--set",
+        "mission.time_scale=4",
+        "--set",
+        "sim.truth_rate=25",
+        "--set",
+        "process.probe.env.GREETING=hello",
+    ];
+    let mut l = Launch::start(&[&[mission.as_str()], &sets[..]].concat());
+    let status = l.wait_exit(Duration::from_secs(30));
+    let out = l.stdout_text();
+    assert!(status.success(), "{}", l.dump());
+    assert!(out.contains("ended: every process ended"), "{out}");
+    let probe: Vec<&str> = out
+        .lines()
+        .filter_map(|line| line.trim_start().strip_prefix("probe | "))
+        .collect();
+    assert!(
+        probe.contains(&format!("name=probe hub={} greeting=hello", l.hub).as_str()),
+        "{probe:?}"
+    );
+    // The process read the mission as it runs, overrides written in.
+    assert!(probe.contains(&"time_scale = 4"), "{probe:?}");
+    assert!(probe.contains(&"truth_rate = 25"), "{probe:?}");
+    // A command runs in its mission's folder.
+    let folder = std::fs::canonicalize(&dir.0).expect("canonical");
+    assert!(
+        probe.contains(&folder.display().to_string().as_str()),
+        "{probe:?}"
+    );
+    assert!(row(&out, "probe").ends_with("exited 0"), "{out}");
+    // The file as written is untouched.
+    assert_eq!(
+        std::fs::read_to_string(&mission).expect("read"),
+        mission_text
+    );
+
+    // --check prints it as it will run, and starts nothing.
+    let out = launch_output(&[&mission, "--check", "--set", "mission.time_scale=4"]);
+    let stdout = text(&out.stdout);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(stdout.contains("# --set mission.time_scale=4"), "{stdout}");
+    assert!(stdout.contains("\ntime_scale = 4\n"), "{stdout}");
+    assert!(stdout.contains("(5 s wall at time scale 4)"), "{stdout}");
+    assert!(!stdout.contains("started"), "{stdout}");
+
+    // Unknown keys and bad values are refused naming the --set.
+    for (set, want) in [
+        ("psd.lisen=127.0.0.1:0", "--set psd.lisen: unknown field `lisen`"),
+        ("mission.time_scale=0", "--set mission.time_scale: must be in (0, 100]"),
+        ("sim.truth_rate=fast", "--set sim.truth_rate: invalid type: string \"fast\""),
+        ("process.nobody.enabled=false", "--set process.nobody.enabled=false: none of the 1 [[process]] tables has name = \"nobody\""),
+    ] {
+        for check in [false, true] {
+            let mut args = vec![mission.as_str(), "--set", set];
+            if check {
+                args.push("--check");
+            }
+            let out = launch_output(&args);
+            let err = text(&out.stderr);
+            assert!(!out.status.success(), "{set}: {err}");
+            assert!(err.contains(want), "{set}: {err}");
+            assert!(!text(&out.stdout).contains("started"), "{set}");
+        }
+    }
+}
+
+#[test]
+fn the_first_error_quotes_the_processs_last_stderr_line() {
+    let dir = Dir::new("stderr");
+    let mission = dir.write(
+        "m.toml",
+        &format!("{HEAD}\n[[process]]\nname = \"fragile\"\ncommand = [\"sh\", \"-c\", \"echo starting; echo 'sensor: /dev/ttyUSB9 is gone' >&2; exit 3\"]\nrestart = \"never\"\n"),
+    );
+    let mut l = Launch::start(&[&mission]);
+    let status = l.wait_exit(Duration::from_secs(30));
+    let out = l.stdout_text();
+    assert!(!status.success(), "{}", l.dump());
+    assert!(
+        row(&out, "fragile").ends_with("exited with code 3"),
+        "{out}"
+    );
+    assert!(
+        out.contains("first error: [fragile] exited with code 3; its last stderr line: sensor: /dev/ttyUSB9 is gone"),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_program_that_never_joins_the_hub_is_reported() {
+    let dir = Dir::new("never-joins");
+    let mission = dir.write(
+        "m.toml",
+        "[mission]\nname = \"t\"\nduration = 3.0\n\n[launch]\nstop_timeout = 1.0\njoin_timeout = 1.0\n\n[[process]]\nname = \"idle\"\ncommand = [\"sh\", \"-c\", \"echo idling; exec sleep 30\"]\n",
+    );
+    let mut l = Launch::start(&[&mission]);
+    let warning = l.wait_line("the join warning", Duration::from_secs(20), |line| {
+        line.contains("warning: idle (pid ")
+    });
+    assert!(
+        warning.contains("has not joined the hub within 1 s")
+            && warning.contains("OBERON_NAME=idle"),
+        "{warning}"
+    );
+    let status = l.wait_exit(Duration::from_secs(30));
+    let out = l.stdout_text();
+    assert!(status.success(), "a warning is no failure:\n{}", l.dump());
+    assert!(
+        row(&out, "idle").ends_with("(never joined the hub)"),
+        "{out}"
+    );
+    assert!(
+        out.lines()
+            .any(|line| line.starts_with("warning: idle (pid ") && line.contains("has not joined")),
+        "{out}"
+    );
+}
+
+/// Waits for a HELM_NOTE from `helm` that counts headings: the Python
+/// program decoded HEADING frames and its own frames decode here.
+async fn helm_note(hub: &str, me: &str) -> String {
+    const HELM_NOTE: Topic<String> = Topic::new("HELM_NOTE");
+    let comms = Comms::connect(Options::new(me, hub))
+        .await
+        .expect("connect to the launched hub");
+    let mut notes = comms.subscribe(&HELM_NOTE).from("helm");
+    notes.ready().await;
+    let note = tokio::time::timeout(Duration::from_secs(20), async {
+        loop {
+            match notes.recv().await {
+                Some(Ok(m)) => {
+                    let count: u64 = m
+                        .value
+                        .split(' ')
+                        .next()
+                        .and_then(|n| n.parse().ok())
+                        .unwrap_or(0);
+                    if count > 0 {
+                        return m.value;
+                    }
+                }
+                Some(Err(e)) => panic!("a HELM_NOTE that does not decode: {e}"),
+                None => panic!("the subscription ended"),
+            }
+        }
+    })
+    .await
+    .expect("a HELM_NOTE counting headings within 20 s");
+    comms.close().await;
+    note
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_example_mission_runs_the_suite_and_the_python_program() {
+    let example = mission("example-own-app.toml");
+    let mut l = Launch::start(&[
+        &example,
+        "--set",
+        "psd.listen=127.0.0.1:0",
+        "--duration",
+        "8",
+    ]);
+    l.wait_hub();
+    let helm = l.wait_started("helm");
+    let note = helm_note(&l.hub, "note-reader").await;
+    assert!(note.contains("headings, last "), "{note}");
+    let status = tokio::task::block_in_place(|| l.wait_exit(Duration::from_secs(40)));
+    let out = l.stdout_text();
+    assert!(status.success(), "{}", l.dump());
+    // Separate OS processes, each in the summary.
+    let mut pids = Vec::new();
+    for name in ["commhub", "sim", "sampler", "vsi", "pid", "psd", "helm"] {
+        let r = row(&out, name);
+        assert!(r.ends_with("exited 0"), "{r}");
+        pids.push(r.split_whitespace().nth(1).expect("pid").to_owned());
+    }
+    pids.sort();
+    pids.dedup();
+    assert_eq!(pids.len(), 7, "{out}");
+    assert!(row(&out, "helm").contains(&helm.to_string()), "{out}");
+    let helm_out: u64 = row(&out, "helm")
+        .split_whitespace()
+        .nth(3)
+        .and_then(|n| n.parse().ok())
+        .expect("helm's msgs out");
+    assert!(helm_out >= 3, "a note a second for 8 s: {out}");
+    assert!(out.contains("helm | helm.py: joined the hub"), "{out}");
+    assert!(!out.contains("has not joined"), "{out}");
+}
+
+/// The psd's URL from its first line, and a GET of its page.
+fn psd_page(l: &mut Launch) -> (String, String) {
+    let line = l.wait_line("the psd's URL", Duration::from_secs(20), |line| {
+        line.contains("psd | psd: open http://")
+    });
+    let url = line.split("open ").nth(1).expect("url").trim().to_owned();
+    let rest = url.strip_prefix("http://").expect("http");
+    let (addr, path) = rest.split_at(rest.find('/').expect("a path"));
+    let mut s = std::net::TcpStream::connect(addr).expect("the psd serves");
+    s.set_read_timeout(Some(Duration::from_secs(5)))
+        .expect("timeout");
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+    )
+    .expect("send");
+    let mut reply = Vec::new();
+    let _ = s.read_to_end(&mut reply);
+    (addr.to_owned(), text(&reply))
+}
+
+#[test]
+fn two_suites_run_side_by_side_on_ports_0() {
+    let example = mission("example-own-app.toml");
+    let args = [
+        example.as_str(),
+        "--set",
+        "launch.hub=127.0.0.1:0",
+        "--set",
+        "psd.listen=127.0.0.1:0",
+        "--set",
+        "mission.duration=6",
+    ];
+    // No --hub: the mission's [launch].hub, set to port 0, is used.
+    let mut a = Launch::start_on(&args, None);
+    let mut b = Launch::start_on(&args, None);
+    a.wait_hub();
+    b.wait_hub();
+    assert_ne!(a.hub, b.hub);
+    assert!(
+        !a.hub.ends_with(":0") && !b.hub.ends_with(":0"),
+        "{} {}",
+        a.hub,
+        b.hub
+    );
+    let (page_a, reply_a) = psd_page(&mut a);
+    let (page_b, reply_b) = psd_page(&mut b);
+    assert_ne!(page_a, page_b);
+    for (addr, reply) in [(&page_a, &reply_a), (&page_b, &reply_b)] {
+        assert!(!addr.ends_with(":0"), "{addr}");
+        assert!(reply.starts_with("HTTP/1.1 200"), "{addr}: {reply:.200}");
+    }
+    for l in [&mut a, &mut b] {
+        let status = l.wait_exit(Duration::from_secs(40));
+        let out = l.stdout_text();
+        assert!(status.success(), "{}", l.dump());
+        assert!(
+            out.contains("ended: duration reached (6 s of mission time)"),
+            "{out}"
+        );
+        assert!(out.contains(&format!("hub: {}", l.hub)), "{out}");
+        for name in ["commhub", "sim", "sampler", "vsi", "pid", "psd", "helm"] {
+            assert!(row(&out, name).ends_with("exited 0"), "{out}");
+        }
+    }
+}
