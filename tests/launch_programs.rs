@@ -2,9 +2,9 @@
 //! `--set` overrides, `--check`, ports 0, and the Python example. Every
 //! test runs the real `oberon launch` on ports it picks.
 
+mod psd_support;
 mod suite_support;
 
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::Duration;
@@ -354,25 +354,16 @@ async fn the_example_mission_runs_the_suite_and_the_python_program() {
     assert!(!out.contains("has not joined"), "{out}");
 }
 
-/// The psd's URL from its first line, and a GET of its page.
-fn psd_page(l: &mut Launch) -> (String, String) {
+/// The psd's address from the URL it prints, and the status of a GET of
+/// its page.
+fn psd_page(l: &mut Launch) -> (String, u16) {
     let line = l.wait_line("the psd's URL", Duration::from_secs(20), |line| {
         line.contains("psd | psd: open http://")
     });
-    let url = line.split("open ").nth(1).expect("url").trim().to_owned();
-    let rest = url.strip_prefix("http://").expect("http");
-    let (addr, path) = rest.split_at(rest.find('/').expect("a path"));
-    let mut s = std::net::TcpStream::connect(addr).expect("the psd serves");
-    s.set_read_timeout(Some(Duration::from_secs(5)))
-        .expect("timeout");
-    write!(
-        s,
-        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
-    )
-    .expect("send");
-    let mut reply = Vec::new();
-    let _ = s.read_to_end(&mut reply);
-    (addr.to_owned(), text(&reply))
+    let url = line.split("open http://").nth(1).expect("url").trim();
+    let (addr, path) = url.split_at(url.find('/').expect("a path"));
+    let (status, _) = psd_support::http_get(addr, path);
+    (addr.to_owned(), status)
 }
 
 #[test]
@@ -399,13 +390,14 @@ fn two_suites_run_side_by_side_on_ports_0() {
         a.hub,
         b.hub
     );
-    let (page_a, reply_a) = psd_page(&mut a);
-    let (page_b, reply_b) = psd_page(&mut b);
+    let (page_a, status_a) = psd_page(&mut a);
+    let (page_b, status_b) = psd_page(&mut b);
     assert_ne!(page_a, page_b);
-    for (addr, reply) in [(&page_a, &reply_a), (&page_b, &reply_b)] {
-        assert!(!addr.ends_with(":0"), "{addr}");
-        assert!(reply.starts_with("HTTP/1.1 200"), "{addr}: {reply:.200}");
-    }
+    assert!(
+        !page_a.ends_with(":0") && !page_b.ends_with(":0"),
+        "{page_a} {page_b}"
+    );
+    assert_eq!((status_a, status_b), (200, 200));
     for l in [&mut a, &mut b] {
         let status = l.wait_exit(Duration::from_secs(40));
         let out = l.stdout_text();

@@ -19,7 +19,8 @@ impl Joins {
     /// Starts watching the hub at `hub`.
     pub fn watch(hub: &str, token: Option<String>) -> Joins {
         let (tx, rx) = unbounded_channel();
-        let name = super::super::tool_name("launch-watch");
+        // Unique on the hub, beside the summary's `launch-PID`.
+        let name = format!("launch-watch-{}", std::process::id());
         let opts = Options::new(&name, hub).token(token);
         let task = tokio::spawn(follow(opts, tx));
         Joins { rx, task }
