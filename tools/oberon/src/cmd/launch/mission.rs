@@ -539,6 +539,43 @@ mod tests {
         assert_eq!(e.line, Some(3), "{e}");
     }
 
+    fn with(text: &str, sets: &[&str]) -> Result<Mission, MissionError> {
+        let sets: Vec<SetArg> = sets
+            .iter()
+            .map(|s| overrides::parse_arg(s).expect("KEY=VALUE"))
+            .collect();
+        parse_with(text, Origin::File("m.toml".into()), &sets)
+    }
+
+    #[test]
+    fn overrides_are_checked_as_the_file_is() {
+        let text = format!("{HEAD}time_scale = 1.0\n\n[sim]\ntruth_rate = 50.0\n");
+        let m = with(&text, &["mission.time_scale=4", "sim.truth_rate=25"]).expect("valid");
+        assert_eq!((m.info.time_scale, m.sim.truth_rate), (4.0, 25.0));
+        assert_eq!(m.text, text, "the text as written is kept for lines");
+        assert!(m.effective.contains("time_scale = 4\n"), "{}", m.effective);
+        let e = with(&text, &["mission.time_scale=1000"]).expect_err("out of range");
+        assert_eq!(e.set.as_deref(), Some("mission.time_scale"));
+        assert!(e.to_string().starts_with("m.toml: --set mission.time_scale: must be in (0, 100]"), "{e}");
+        let e = with(&text, &["sim.colour=1"]).expect_err("unknown key");
+        assert!(e.to_string().contains("--set sim.colour: unknown field `colour`"), "{e}");
+        // An override may mend the file.
+        let bad = format!("{HEAD}time_scale = 0.0\n");
+        assert!(with(&bad, &[]).is_err());
+        assert_eq!(with(&bad, &["mission.time_scale=2"]).expect("mended").info.time_scale, 2.0);
+    }
+
+    #[test]
+    fn errors_the_overrides_did_not_cause_keep_their_lines() {
+        // A new key in [mission] moves every later line of the text down.
+        let text = format!("{HEAD}\n[pid.helm]\nwaypoints = [[1, 1]]\nradius = -1.0\n");
+        let e = with(&text, &["mission.duration=5"]).expect_err("bad radius");
+        assert_eq!((e.key.as_deref(), e.line, e.set), (Some("pid.helm.radius"), Some(6), None));
+        let text = format!("{HEAD}\n[sim]\ntruth_rate = \"fast\"\n");
+        let e = with(&text, &["mission.duration=5"]).expect_err("bad type");
+        assert_eq!((e.key.as_deref(), e.line, e.set), (Some("sim.truth_rate"), Some(5), None));
+    }
+
     #[test]
     fn unreadable_files_are_named() {
         let e = load(Some(Path::new("/nonexistent/m.toml"))).expect_err("no such file");
