@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use std::time::Duration;
 
 use oberon_protocol::{Comms, Options, Topic};
-use suite_support::{free_port, mission, Launch, OBERON};
+use suite_support::{free_port, mission, proc_stat, still_running, Launch, OBERON};
 
 /// A folder of its own for a test's mission files; removed on drop.
 struct Dir(PathBuf);
@@ -253,13 +253,22 @@ fn the_first_error_quotes_the_processs_last_stderr_line() {
 }
 
 #[test]
-fn a_program_that_never_joins_the_hub_is_reported() {
+fn a_program_that_never_joins_the_hub_is_reported_and_stops_with_its_children() {
     let dir = Dir::new("never-joins");
     let mission = dir.write(
         "m.toml",
-        "[mission]\nname = \"t\"\nduration = 3.0\n\n[launch]\nstop_timeout = 1.0\njoin_timeout = 1.0\n\n[[process]]\nname = \"idle\"\ncommand = [\"sh\", \"-c\", \"echo idling; exec sleep 30\"]\n",
+        "[mission]\nname = \"t\"\nduration = 3.0\n\n[launch]\nstop_timeout = 1.0\njoin_timeout = 1.0\n\n[[process]]\nname = \"idle\"\ncommand = [\"sh\", \"-c\", \"sleep 30 & echo child=$!; wait\"]\n",
     );
     let mut l = Launch::start(&[&mission]);
+    let child = l.wait_line("the program's child", Duration::from_secs(20), |line| {
+        line.contains("idle | child=")
+    });
+    let child: u32 = child
+        .split("child=")
+        .nth(1)
+        .and_then(|p| p.trim().parse().ok())
+        .expect("a pid");
+    let (child_start, _) = proc_stat(child).expect("the program's child runs");
     let warning = l.wait_line("the join warning", Duration::from_secs(20), |line| {
         line.contains("warning: idle (pid ")
     });
@@ -274,6 +283,11 @@ fn a_program_that_never_joins_the_hub_is_reported() {
     assert!(
         row(&out, "idle").ends_with("(never joined the hub)"),
         "{out}"
+    );
+    // Stopping a program stops what it started (its process group).
+    assert!(
+        !still_running(child, child_start),
+        "pid {child} outlived the mission"
     );
     assert!(
         out.lines()

@@ -556,13 +556,27 @@ mod tests {
         assert!(m.effective.contains("time_scale = 4\n"), "{}", m.effective);
         let e = with(&text, &["mission.time_scale=1000"]).expect_err("out of range");
         assert_eq!(e.set.as_deref(), Some("mission.time_scale"));
-        assert!(e.to_string().starts_with("m.toml: --set mission.time_scale: must be in (0, 100]"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("m.toml: --set mission.time_scale: must be in (0, 100]"),
+            "{e}"
+        );
         let e = with(&text, &["sim.colour=1"]).expect_err("unknown key");
-        assert!(e.to_string().contains("--set sim.colour: unknown field `colour`"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("--set sim.colour: unknown field `colour`"),
+            "{e}"
+        );
         // An override may mend the file.
         let bad = format!("{HEAD}time_scale = 0.0\n");
         assert!(with(&bad, &[]).is_err());
-        assert_eq!(with(&bad, &["mission.time_scale=2"]).expect("mended").info.time_scale, 2.0);
+        assert_eq!(
+            with(&bad, &["mission.time_scale=2"])
+                .expect("mended")
+                .info
+                .time_scale,
+            2.0
+        );
     }
 
     #[test]
@@ -570,10 +584,16 @@ mod tests {
         // A new key in [mission] moves every later line of the text down.
         let text = format!("{HEAD}\n[pid.helm]\nwaypoints = [[1, 1]]\nradius = -1.0\n");
         let e = with(&text, &["mission.duration=5"]).expect_err("bad radius");
-        assert_eq!((e.key.as_deref(), e.line, e.set), (Some("pid.helm.radius"), Some(6), None));
+        assert_eq!(
+            (e.key.as_deref(), e.line, e.set),
+            (Some("pid.helm.radius"), Some(6), None)
+        );
         let text = format!("{HEAD}\n[sim]\ntruth_rate = \"fast\"\n");
         let e = with(&text, &["mission.duration=5"]).expect_err("bad type");
-        assert_eq!((e.key.as_deref(), e.line, e.set), (Some("sim.truth_rate"), Some(5), None));
+        assert_eq!(
+            (e.key.as_deref(), e.line, e.set),
+            (Some("sim.truth_rate"), Some(5), None)
+        );
     }
 
     #[test]

@@ -612,7 +612,7 @@ impl Supervisor {
     ) {
         for &i in group {
             if let Some(pid) = self.slots[i].pid() {
-                let _ = sys::send_signal(pid, libc::SIGTERM);
+                let _ = sys::signal_group(pid, libc::SIGTERM);
             }
         }
         let running = |sup: &Supervisor| group.iter().any(|&i| sup.slots[i].pid().is_some());
@@ -633,7 +633,7 @@ impl Supervisor {
                     self.slots[i].name,
                     fmt_secs(timeout.as_secs_f64())
                 ));
-                let _ = sys::send_signal(pid, libc::SIGKILL);
+                let _ = sys::signal_group(pid, libc::SIGKILL);
             }
         }
         let deadline = Instant::now() + Duration::from_secs(5);

@@ -1,5 +1,5 @@
 //! All of the launcher's unsafe code: the parent-death signal installed
-//! between fork and exec, and kill(2). Each is one small function.
+//! between fork and exec, and kill(2) of a child's process group. Each is one small function.
 
 use std::io;
 
@@ -31,13 +31,15 @@ fn die_with_parent(launcher: libc::pid_t) -> io::Result<()> {
     Ok(())
 }
 
-/// Sends `signal` to the process `pid` (SIGTERM to stop a child gracefully).
+/// Sends `signal` to the process group of the child `pid` (each child
+/// leads a group of its own), so that what a program started (a script's
+/// interpreter, a shell's commands) stops with it.
 #[allow(unsafe_code)]
-pub fn send_signal(pid: u32, signal: libc::c_int) -> io::Result<()> {
+pub fn signal_group(pid: u32, signal: libc::c_int) -> io::Result<()> {
     let pid = libc::pid_t::try_from(pid)
         .map_err(|_| io::Error::new(io::ErrorKind::InvalidInput, "pid out of range"))?;
     // SAFETY: kill(2) takes plain integers and touches no memory of ours.
-    if unsafe { libc::kill(pid, signal) } != 0 {
+    if unsafe { libc::kill(-pid, signal) } != 0 {
         return Err(io::Error::last_os_error());
     }
     Ok(())
