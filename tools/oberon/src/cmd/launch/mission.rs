@@ -312,7 +312,7 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
             // Overrides move lines: find the key in the text as written.
             Some(k) if !overrides.is_empty() => locator.at(&k, message),
             key => {
-                let (line, column) = span.map(|s| lines(text, s.start)).unzip();
+                let (line, column) = span.map(|s| lines(&effective, s.start)).unzip();
                 MissionError {
                     file: file.clone(),
                     line,
