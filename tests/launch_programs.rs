@@ -407,6 +407,14 @@ fn two_suites_run_side_by_side_on_ports_0() {
     let (page_a, status_a) = psd_page(&mut a);
     let (page_b, status_b) = psd_page(&mut b);
     assert_ne!(page_a, page_b);
+    // The psd read `--set psd.listen` from the mission it was handed: the
+    // file says 127.0.0.1:8080.
+    for page in [&page_a, &page_b] {
+        assert!(
+            page.starts_with("127.0.0.1:") && !page.ends_with(":8080"),
+            "{page}"
+        );
+    }
     assert!(
         !page_a.ends_with(":0") && !page_b.ends_with(":0"),
         "{page_a} {page_b}"
