@@ -121,26 +121,30 @@ fn a_missing_or_unexecutable_command_is_refused_at_load_and_nothing_starts() {
     );
 
     // A program not on PATH, and both args and command.
-    let mission = dir.write(
-        "m2.toml",
-        &format!("{HEAD}\n[[process]]\nname = \"mine\"\ncommand = [\"no-such-program-oberon\"]\n"),
-    );
-    let err = text(&launch_output(&[&mission, "--hub", &hub]).stderr);
-    assert!(
-        err.contains(&format!("{mission}:11:12: key `process[0].command[0]`"))
-            && err.contains("`no-such-program-oberon` is not an executable in any of the"),
-        "{err}"
-    );
-    let mission = dir.write(
-        "m3.toml",
-        &format!("{HEAD}\n[[process]]\nname = \"mine\"\nargs = [\"sim\"]\ncommand = [\"sh\"]\n"),
-    );
-    let err = text(&launch_output(&[&mission, "--hub", &hub]).stderr);
-    assert!(
-        err.contains(&format!("{mission}:12:1: key `process[0].command`"))
-            && err.contains("not both"),
-        "{err}"
-    );
+    for (file, process, place, what) in [
+        (
+            "m2.toml",
+            "command = [\"no-such-program-oberon\"]",
+            "11:12: key `process[0].command[0]`",
+            "`no-such-program-oberon` is not an executable in any of the",
+        ),
+        (
+            "m3.toml",
+            "args = [\"sim\"]\ncommand = [\"sh\"]",
+            "12:1: key `process[0].command`",
+            "not both",
+        ),
+    ] {
+        let mission = dir.write(
+            file,
+            &format!("{HEAD}\n[[process]]\nname = \"mine\"\n{process}\n"),
+        );
+        let err = text(&launch_output(&[&mission, "--hub", &hub]).stderr);
+        assert!(
+            err.contains(&format!("{mission}:{place}")) && err.contains(what),
+            "{err}"
+        );
+    }
 }
 
 /// A `command` that prints what the launcher handed it: its environment
