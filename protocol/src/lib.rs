@@ -2,8 +2,8 @@
 //!
 //! It holds the header, the frame codec (the only code that names the
 //! encoding), the handshake and control frames, name and source globs,
-//! typed topics with schema ids, the zenoh key scheme, and the payload of
-//! every message in DESIGN.md's table.
+//! typed topics with schema ids, the zenoh key scheme, the payload of
+//! every message in DESIGN.md's table, and unit-suffixed quantities.
 //! It must not do I/O or depend on a runtime or a transport (no tokio, no
 //! zenoh): file tools, fuzzers and other-language generators depend on it
 //! alone. The client is `oberon-client`; routing belongs to `oberon-hub`.
@@ -16,6 +16,7 @@ pub mod header;
 pub mod names;
 pub mod payloads;
 pub mod topic;
+pub mod units;
 pub mod zenoh_keys;
 
 pub use control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};
