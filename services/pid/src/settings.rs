@@ -2,6 +2,7 @@
 //! `[pid.helm]` and `[pid.helm.model]`).
 
 use oberon_protocol::payloads::PidMode;
+use oberon_protocol::units::de as units;
 use serde::{Deserialize, Serialize};
 
 use crate::control::LoopSettings;
@@ -10,19 +11,25 @@ use crate::control::LoopSettings;
 #[serde(deny_unknown_fields, default)]
 pub struct Settings {
     /// Control rate, Hz (mission time): THRUSTER_CMD goes out at this rate.
+    #[serde(deserialize_with = "units::hertz")]
     pub rate: f64,
     /// PID_STATUS rate, Hz (mission time).
+    #[serde(deserialize_with = "units::hertz")]
     pub status_rate: f64,
     /// The VSI process asked for HEADING and DEPTH.
     pub vsi: String,
     /// Data older than this (mission seconds) stops the thrusters.
+    #[serde(deserialize_with = "units::seconds")]
     pub stale_after: f64,
     /// How long to wait for the VSI's replies, wall-clock milliseconds.
+    #[serde(deserialize_with = "units::milliseconds")]
     pub reply_timeout_ms: f64,
     /// Mode at start: "manual", "helm" or "off".
     pub mode: PidMode,
     /// Manual set points at start: heading (degrees), depth (m), surge (-1..1).
+    #[serde(deserialize_with = "units::degrees")]
     pub heading_deg: f64,
+    #[serde(deserialize_with = "units::metres")]
     pub depth: f64,
     pub surge: f64,
     /// Limit of the surge demand.
@@ -38,22 +45,30 @@ pub struct Settings {
 #[serde(deny_unknown_fields, default)]
 pub struct HelmSettings {
     /// Where the vehicle starts [x, y]: the dead-reckoning origin.
+    #[serde(deserialize_with = "units::metres")]
     pub start: [f64; 2],
     /// Heading at the start, degrees.
+    #[serde(deserialize_with = "units::degrees")]
     pub start_heading_deg: f64,
     /// The waypoints [x, y], metres, visited in order.
+    #[serde(deserialize_with = "units::metres")]
     pub waypoints: Vec<[f64; 2]>,
     /// Depth held throughout, metres.
+    #[serde(deserialize_with = "units::metres")]
     pub depth: f64,
     /// Surge demand in transit (-1..1).
     pub surge: f64,
     /// A waypoint is reached inside this radius, metres.
+    #[serde(deserialize_with = "units::metres")]
     pub radius: f64,
     /// Seconds to hold at each waypoint (the "stop" of move-then-stop).
+    #[serde(deserialize_with = "units::seconds")]
     pub hold: f64,
     /// Surge starts once the heading is within this of the bearing, degrees.
+    #[serde(deserialize_with = "units::degrees")]
     pub turn_threshold_deg: f64,
     /// Within this distance of the waypoint the surge demand tapers, metres.
+    #[serde(deserialize_with = "units::metres")]
     pub slow_radius: f64,
     pub model: ModelSettings,
 }

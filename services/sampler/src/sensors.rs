@@ -2,6 +2,7 @@
 //! and pressure sensor (depth with white noise).
 
 use oberon_protocol::payloads::{Depth, Heading, SimTruth, YawRate};
+use oberon_protocol::units::de as units;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
@@ -14,16 +15,22 @@ pub struct Settings {
     /// The process whose SIM_TRUTH is sampled.
     pub sim: String,
     /// HEADING and YAW_RATE rate, Hz (mission time).
+    #[serde(deserialize_with = "units::hertz")]
     pub heading_rate: f64,
     /// DEPTH rate, Hz (mission time).
+    #[serde(deserialize_with = "units::hertz")]
     pub depth_rate: f64,
     /// Standard deviation of the gyro's white rate noise per sample, rad/s.
+    #[serde(deserialize_with = "units::radians_per_second")]
     pub gyro_noise: f64,
     /// The gyro's constant rate bias, rad/s (unknown to the integrator).
+    #[serde(deserialize_with = "units::radians_per_second")]
     pub gyro_bias: f64,
     /// Standard deviation of the heading at alignment, rad.
+    #[serde(deserialize_with = "units::radians")]
     pub initial_heading_sigma: f64,
     /// Standard deviation of the pressure sensor's depth noise, m.
+    #[serde(deserialize_with = "units::metres")]
     pub depth_noise: f64,
     /// Seed of the noise generator, for repeatable runs.
     pub seed: u64,

@@ -5,6 +5,7 @@
 //! anticlockwise from x, depth positive down).
 
 use oberon_protocol::payloads::{SimTruth, ThrusterCmd};
+use oberon_protocol::units::de as units;
 use serde::{Deserialize, Serialize};
 
 /// Physical constants of the vehicle (Oberon-sized; SI units).
@@ -22,6 +23,7 @@ pub struct VehicleParams {
     /// Thrust of the vertical thrusters at full demand, N.
     pub vertical_thrust: f64,
     /// Lever arm of each horizontal thruster from the centre line, m.
+    #[serde(deserialize_with = "units::metres")]
     pub half_beam: f64,
     /// Surge drag: linear (N s/m) and quadratic (N s^2/m^2).
     pub surge_drag: [f64; 2],

@@ -2,6 +2,7 @@
 //! and its physics, and the publication rates.
 
 use oberon_protocol::payloads::{SimWorld, WorldLandmark};
+use oberon_protocol::units::de as units;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::VehicleParams;
@@ -11,19 +12,27 @@ use crate::dynamics::VehicleParams;
 #[serde(deny_unknown_fields, default)]
 pub struct Settings {
     /// Pool length (x), width (y) and depth, metres.
+    #[serde(deserialize_with = "units::metres")]
     pub pool: [f64; 3],
     /// Point targets as [x, y], metres; their ids are 1, 2, ... in order.
+    #[serde(deserialize_with = "units::metres")]
     pub targets: Vec<[f64; 2]>,
     /// Vehicle start [x, y], metres.
+    #[serde(deserialize_with = "units::metres")]
     pub start: [f64; 2],
+    #[serde(deserialize_with = "units::metres")]
     pub start_depth: f64,
     /// Start heading, degrees anticlockwise from the pool's x axis.
+    #[serde(deserialize_with = "units::degrees")]
     pub start_heading_deg: f64,
     /// SIM_TRUTH rate, Hz (mission time).
+    #[serde(deserialize_with = "units::hertz")]
     pub truth_rate: f64,
     /// SIM_WORLD rate, Hz (mission time).
+    #[serde(deserialize_with = "units::hertz")]
     pub world_rate: f64,
     /// Without a THRUSTER_CMD for this long (mission seconds) the thrusters stop.
+    #[serde(deserialize_with = "units::seconds")]
     pub command_timeout: f64,
     pub vehicle: VehicleParams,
 }

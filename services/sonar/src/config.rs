@@ -3,6 +3,7 @@
 //! Every table takes defaults for missing keys and rejects unknown keys, so
 //! a misspelt threshold is an error rather than silently ignored.
 
+use oberon_protocol::units::de as units;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ConfigError;
@@ -39,6 +40,7 @@ pub struct SerialConfig {
     /// The host's node id (255, as SeaNet surface software uses).
     pub host_node: u8,
     /// How long to wait for a reply before sending the request again.
+    #[serde(deserialize_with = "units::seconds")]
     pub reply_timeout_s: f64,
     /// Re-sends before giving up with an error naming the device.
     pub retries: u32,
@@ -90,10 +92,13 @@ impl SerialConfig {
 #[serde(default, deny_unknown_fields)]
 pub struct ScanConfig {
     /// Time for one full 360 degree turn (thesis 6.3.1: 3 s).
+    #[serde(deserialize_with = "units::seconds")]
     pub scan_period_s: f64,
     /// Step between pings; rounded to the head's 1/16 gradian units.
+    #[serde(deserialize_with = "units::degrees")]
     pub step_deg: f64,
     /// W, the maximum range (thesis 6.3.1: 20 m).
+    #[serde(deserialize_with = "units::metres")]
     pub max_range_m: f64,
     /// N_s, echo bins per ping.
     pub bins: usize,
@@ -156,6 +161,7 @@ pub struct PrincipalConfig {
     /// T_Sigma: the FIR output (mean of k bins) must exceed this.
     pub fir_threshold: f64,
     /// Blind distance: echoes closer than this are transducer ringing.
+    #[serde(deserialize_with = "units::metres")]
     pub blanking_m: f64,
 }
 
@@ -193,16 +199,21 @@ impl PrincipalConfig {
 #[serde(default, deny_unknown_fields)]
 pub struct LandmarkConfig {
     /// A valley edge in B_e must be at least this steep (range jump, m).
+    #[serde(deserialize_with = "units::metres")]
     pub edge_threshold_m: f64,
     /// Principal ranges along a valley floor may spread this much.
+    #[serde(deserialize_with = "units::metres")]
     pub range_tolerance_m: f64,
     /// Narrower valleys are spurious pings.
     pub min_width_pings: usize,
     /// Wider valleys (angle) are not point-like: walls near normal incidence.
+    #[serde(deserialize_with = "units::degrees")]
     pub max_width_deg: f64,
     /// Wider valleys (metres across, after removing the beam width) are not point-like.
+    #[serde(deserialize_with = "units::metres")]
     pub max_extent_m: f64,
     /// The head's beam width, removed from a valley's angular width.
+    #[serde(deserialize_with = "units::degrees")]
     pub beam_width_deg: f64,
     /// Pings without a return tolerated inside a valley.
     pub max_dropout_pings: usize,
@@ -211,16 +222,20 @@ pub struct LandmarkConfig {
     /// distinct (thesis 6.2.2), and walls seen past a target pass as points.
     pub accept_partly_hidden: bool,
     /// A bearing jump larger than this between pings restarts the edge buffer.
+    #[serde(deserialize_with = "units::degrees")]
     pub max_bearing_gap_deg: f64,
     /// Candidates closer than this (m) are one landmark (clustering).
+    #[serde(deserialize_with = "units::metres")]
     pub cluster_radius_m: f64,
     /// Pings a candidate waits in the potential landmark buffer.
     pub cluster_hold_pings: usize,
     /// Capacity of the potential landmark buffer.
     pub max_pending: usize,
     /// Floor of the reported range sigma.
+    #[serde(deserialize_with = "units::metres")]
     pub sigma_range_m: f64,
     /// Floor of the reported bearing sigma.
+    #[serde(deserialize_with = "units::degrees")]
     pub sigma_bearing_deg: f64,
 }
 
@@ -291,14 +306,17 @@ impl LandmarkConfig {
 #[serde(default, deny_unknown_fields)]
 pub struct SynthConfig {
     /// -3 dB beam width of the simulated head (SeaKing 0.6 MHz: about 3 degrees).
+    #[serde(deserialize_with = "units::degrees")]
     pub beam_width_deg: f64,
     /// Radius of a point target; widens its return in bearing.
+    #[serde(deserialize_with = "units::metres")]
     pub target_radius_m: f64,
     /// Peak amplitude of a target on the beam axis.
     pub target_amplitude: f64,
     /// Peak amplitude of a wall at normal incidence.
     pub wall_amplitude: f64,
     /// Wall return falls off as a Gaussian of the incidence angle, this sigma.
+    #[serde(deserialize_with = "units::degrees")]
     pub wall_incidence_sigma_deg: f64,
     /// Pool corners reflect like strong point targets, this peak amplitude.
     pub corner_amplitude: f64,
@@ -307,6 +325,7 @@ pub struct SynthConfig {
     /// Chance per bin of a reverberation speckle after a wall return.
     pub reverb_probability: f64,
     /// Length of the transducer ringing.
+    #[serde(deserialize_with = "units::metres")]
     pub ringing_m: f64,
     /// Amplitude of the ringing at the transducer.
     pub ringing_amplitude: f64,

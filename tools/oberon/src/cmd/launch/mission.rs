@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use oberon_protocol::units::de as units;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -107,7 +108,7 @@ pub struct MissionInfo {
     #[serde(default)]
     pub description: String,
     /// Mission seconds after which the launcher ends the mission.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "units::seconds")]
     pub duration: Option<f64>,
     /// Mission seconds per wall-clock second: every rate, period and
     /// duration of the mission is in mission time (tests run faster).
@@ -124,8 +125,10 @@ fn one() -> f64 {
 #[serde(deny_unknown_fields, default)]
 pub struct LaunchSettings {
     /// Seconds from SIGTERM to SIGKILL when stopping a process.
+    #[serde(deserialize_with = "units::seconds")]
     pub stop_timeout: f64,
     /// Seconds between starting one process and the next.
+    #[serde(deserialize_with = "units::seconds")]
     pub start_interval: f64,
     /// Directory handed to processes with `log_dir = true` (--log-dir wins).
     pub log_dir: String,
@@ -164,9 +167,9 @@ pub struct ProcessSpec {
     #[serde(default = "five")]
     pub max_restarts: u32,
     /// First restart delay, seconds; doubles per consecutive failure.
-    #[serde(default = "half")]
+    #[serde(default = "half", deserialize_with = "units::seconds")]
     pub backoff: f64,
-    #[serde(default = "ten")]
+    #[serde(default = "ten", deserialize_with = "units::seconds")]
     pub backoff_max: f64,
     /// A group name, for starting part of a mission.
     #[serde(default)]
@@ -496,6 +499,33 @@ mod tests {
         let e = err(&format!("{HEAD}\n[sim]\ntargets = [[1, 1], [99, 1]]\n"));
         assert_eq!(e.key.as_deref(), Some("sim.targets[1]"));
         assert_eq!((e.line, e.column), (Some(5), Some(20)));
+    }
+
+    #[test]
+    fn unit_suffixes_convert_and_bad_ones_name_file_line_and_key() {
+        let m = parse(
+            &format!(
+                "{HEAD}duration = \"2min\"\n\n[pid]\nheading_deg = 90\nreply_timeout_ms = \"0.5s\"\n\
+                 [pid.helm]\nstart_heading_deg = \"1.5rad\"\nradius = \"50cm\"\n\
+                 waypoints = [[\"900cm\", 3.0]]\n"
+            ),
+            Origin::File("m.toml".into()),
+        )
+        .expect("valid suffixes");
+        assert_eq!(m.info.duration, Some(120.0));
+        assert_eq!(m.pid.heading_deg, 90.0, "a bare number stays degrees");
+        assert_eq!(m.pid.reply_timeout_ms, 500.0);
+        assert!((m.pid.helm.start_heading_deg - 1.5f64.to_degrees()).abs() < 1e-9);
+        assert_eq!(m.pid.helm.radius, 0.5);
+        assert_eq!(m.pid.helm.waypoints, vec![[9.0, 3.0]]);
+        let e = err(&format!(
+            "{HEAD}\n[pid.helm]\nhold = 1.0\nradius = \"5deg\"\n"
+        ));
+        assert_eq!(e.line, Some(6), "{e}");
+        assert_eq!(e.key.as_deref(), Some("pid.helm.radius"), "{e}");
+        assert!(e.message.contains("deg") && e.message.contains("m"), "{e}");
+        let e = err(&format!("{HEAD}\n[sim]\ntruth_rate = \"50furlongs\"\n"));
+        assert_eq!(e.key.as_deref(), Some("sim.truth_rate"), "{e}");
     }
 
     #[test]
