@@ -133,7 +133,15 @@ async fn pub_encodes_known_names_and_spy_decodes_them() {
     assert_eq!(typed.value.heading, Some(1.25));
     assert_eq!(typed.value.mode, Some(PidMode::Helm));
 
-    let unknown = oberon(&["pub", "--hub", &hub.addr, "PID_NOTE", "text=hello", "n=3"]);
+    let unknown = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "--raw",
+        "PID_NOTE",
+        "text=hello",
+        "n=3",
+    ]);
     assert!(
         unknown.status.success(),
         "{}",

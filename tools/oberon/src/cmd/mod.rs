@@ -7,6 +7,7 @@ pub mod launch;
 pub mod log;
 pub mod logger;
 pub mod map;
+pub mod msg;
 pub mod pid;
 pub mod play;
 pub mod psd;

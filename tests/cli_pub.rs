@@ -1,0 +1,101 @@
+//! `oberon pub` as a user runs it: unit suffixes, and every refusal exits
+//! non-zero naming what was wrong (a send the hub refuses: cli_tools.rs).
+
+mod common;
+
+use std::process::{Command, Output};
+
+use common::{within, Hub};
+use oberon_protocol::payloads::{HEADING, PID_SETPOINT};
+
+fn oberon(args: &[&str]) -> Output {
+    Command::new(common::OBERON)
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .output()
+        .expect("run oberon")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[tokio::test]
+async fn heading_in_degrees_arrives_in_radians() {
+    let hub = Hub::start();
+    let watcher = hub.client("watcher").await;
+    let mut headings = watcher.subscribe(&HEADING);
+    let mut setpoints = watcher.subscribe(&PID_SETPOINT);
+    headings.ready().await;
+    setpoints.ready().await;
+    let out = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "HEADING",
+        "heading=90deg",
+        "sigma=0.5deg",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let got = within("HEADING", headings.recv())
+        .await
+        .expect("open")
+        .expect("typed");
+    assert!(
+        (got.value.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
+        "{:?}",
+        got.value
+    );
+    assert!((got.value.sigma - 0.5f64.to_radians()).abs() < 1e-12);
+    let out = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "PID_SETPOINT",
+        "depth=50cm",
+        "heading=1.2",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let got = within("PID_SETPOINT", setpoints.recv())
+        .await
+        .expect("open")
+        .expect("typed");
+    assert_eq!(got.value.depth, Some(0.5));
+    assert_eq!(got.value.heading, Some(1.2), "a bare number is radians");
+}
+
+#[test]
+fn a_unit_of_the_wrong_dimension_is_refused() {
+    let hub = Hub::start();
+    let out = oberon(&[
+        "pub",
+        "--hub",
+        &hub.addr,
+        "HEADING",
+        "heading=50cm",
+        "sigma=0",
+    ]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains("heading") && err.contains("cm") && err.contains("rad"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_unknown_name_lists_the_nearest_and_needs_raw() {
+    let hub = Hub::start();
+    let out = oberon(&["pub", "--hub", &hub.addr, "PID_SETPIONT", "heading=1"]);
+    assert!(!out.status.success(), "a misspelt name must not be sent");
+    let err = stderr(&out);
+    assert!(
+        err.contains("PID_SETPIONT") && err.contains("PID_SETPOINT") && err.contains("--raw"),
+        "{err}"
+    );
+    let raw = oberon(&["pub", "--hub", &hub.addr, "--raw", "MY_NOTE", "text=hi"]);
+    assert!(raw.status.success(), "{}", stderr(&raw));
+    let raw_known = oberon(&["pub", "--hub", &hub.addr, "--raw", "HEADING", "heading=1"]);
+    assert!(!raw_known.status.success());
+    assert!(stderr(&raw_known).contains("HEADING"));
+}
