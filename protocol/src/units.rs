@@ -4,7 +4,8 @@
 //!
 //! A bare number is already in the field's unit. A suffix of another
 //! dimension, an unknown suffix and a value that is not finite are errors.
-//! The `de` functions are serde `deserialize_with` helpers for settings.
+//! The `de` functions are serde `deserialize_with` helpers for settings;
+//! [`with_units`] shows a decoded payload with each value's unit.
 
 use std::f64::consts::PI;
 use std::fmt;
@@ -202,6 +203,90 @@ pub fn finite(value: f64, text: &str) -> Result<f64, UnitError> {
         Err(UnitError::NotFinite {
             text: text.to_owned(),
         })
+    }
+}
+
+/// A decoded payload as `field=value unit` pairs, nested records in
+/// braces, for people (`spy`, `log cat`). `unit_of` gets a field's dotted
+/// path (`output.port`, `landmarks[].x`) and gives its unit; dimensionless
+/// (`1`) and unknown units are left out.
+pub fn with_units(value: &serde_json::Value, unit_of: &dyn Fn(&str) -> Option<String>) -> String {
+    let mut out = String::new();
+    match value {
+        serde_json::Value::Object(map) => write_fields(&mut out, map, "", unit_of),
+        other => write_value(&mut out, other, "", unit_of),
+    }
+    out
+}
+
+fn write_fields(
+    out: &mut String,
+    map: &serde_json::Map<String, serde_json::Value>,
+    prefix: &str,
+    unit_of: &dyn Fn(&str) -> Option<String>,
+) {
+    for (i, (key, v)) in map.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        out.push_str(key);
+        out.push('=');
+        write_value(out, v, &path, unit_of);
+    }
+}
+
+fn write_value(
+    out: &mut String,
+    v: &serde_json::Value,
+    path: &str,
+    unit_of: &dyn Fn(&str) -> Option<String>,
+) {
+    use serde_json::Value;
+    let unit = || unit_of(path).filter(|u| !u.is_empty() && u != "1");
+    match v {
+        Value::Object(map) => {
+            out.push('{');
+            write_fields(out, map, path, unit_of);
+            out.push('}');
+        }
+        Value::Array(items) => {
+            let item_path = format!("{path}[]");
+            out.push('[');
+            for (i, item) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                match item {
+                    Value::Object(map) => {
+                        out.push('{');
+                        write_fields(out, map, &item_path, unit_of);
+                        out.push('}');
+                    }
+                    other => out.push_str(&other.to_string()),
+                }
+            }
+            out.push(']');
+            // A numeric array's unit (a position, a covariance) follows it.
+            if items.iter().any(Value::is_number) {
+                if let Some(u) = unit() {
+                    out.push(' ');
+                    out.push_str(&u);
+                }
+            }
+        }
+        Value::Number(n) => {
+            out.push_str(&n.to_string());
+            if let Some(u) = unit() {
+                out.push(' ');
+                out.push_str(&u);
+            }
+        }
+        other => out.push_str(&other.to_string()),
     }
 }
 
@@ -416,6 +501,36 @@ mod tests {
             parse_quantity("1e308km", "m"),
             Err(UnitError::NotFinite { .. })
         ));
+    }
+
+    #[test]
+    fn values_are_shown_with_their_units() {
+        let v = serde_json::json!({
+            "heading": 1.5, "sigma": 0.01, "label": null, "mode": "helm",
+            "output": {"port": 0.5}, "cov": [1.0, 0.0],
+            "landmarks": [{"id": 3, "x": 2.0}],
+        });
+        let unit_of = |path: &str| -> Option<String> {
+            match path {
+                "heading" | "sigma" => Some("rad".into()),
+                "cov" => Some("m^2".into()),
+                "landmarks[].x" => Some("m".into()),
+                "output.port" => Some("1".into()),
+                _ => None,
+            }
+        };
+        let text = with_units(&v, &unit_of);
+        for part in [
+            "heading=1.5 rad",
+            "sigma=0.01 rad",
+            "label=null",
+            "mode=\"helm\"",
+            "output={port=0.5}",
+            "cov=[1.0, 0.0] m^2",
+            "landmarks=[{id=3 x=2.0 m}]",
+        ] {
+            assert!(text.contains(part), "{part:?} not in {text:?}");
+        }
     }
 
     #[derive(Debug, serde::Deserialize)]
