@@ -99,3 +99,36 @@ fn an_unknown_name_lists_the_nearest_and_needs_raw() {
     assert!(!raw_known.status.success());
     assert!(stderr(&raw_known).contains("HEADING"));
 }
+
+#[test]
+fn an_unknown_field_a_missing_one_or_a_wrong_type_is_named() {
+    let hub = Hub::start();
+    for (args, names) in [
+        (
+            &["HEADING", "heading=1", "sigma=0", "colour=red"][..],
+            &["HEADING", "colour"][..],
+        ),
+        (&["HEADING", "heading=1"], &["HEADING", "sigma"]),
+        (
+            &["THRUSTER_CMD", "port=fast", "starboard=0", "vertical=0"],
+            &["THRUSTER_CMD", "port", "fast"],
+        ),
+        (
+            &["PID_SETPOINT", "mode=sideways"],
+            &["PID_SETPOINT", "mode", "helm"],
+        ),
+        (
+            &["VSI_QUERY", "variable=1", "extra=2"],
+            &["VSI_QUERY", "extra"],
+        ),
+    ] {
+        let mut all = vec!["pub", "--hub", hub.addr.as_str()];
+        all.extend_from_slice(args);
+        let out = oberon(&all);
+        assert!(!out.status.success(), "{args:?} was sent");
+        let err = stderr(&out);
+        for name in names {
+            assert!(err.contains(name), "{args:?}: {name:?} not in {err}");
+        }
+    }
+}

@@ -1,19 +1,24 @@
-//! Export: one decoded line per message (`log cat`), JSON Lines, and MCAP
-//! with JSON messages and JSON Schema schemas for Foxglove and the `mcap`
-//! Python library.
+//! Export: one decoded line per message with units (`log cat`), JSON
+//! Lines, and MCAP with JSON messages and the catalogue's strict JSON
+//! Schemas for Foxglove and the `mcap` Python library.
 //!
 //! A JSONL line is `{"t", "name", "source", "dest", "seq", "stamp",
 //! "schema", "payload"}`: `t` and `stamp` in ns since the epoch, `payload`
 //! decoded. When a payload cannot be decoded (unknown schema) or its JSON
 //! would not give back the very bytes, the line also carries
 //! `payload_hex`, which import prefers: export then import is exact.
+//!
+//! A frame whose schema id is not in the catalogue, or whose payload does
+//! not decode as its type, is never decoded as something else: MCAP export
+//! writes it raw, with its header, on a channel of its own ([`RawFrame`]).
 
 use std::collections::{BTreeMap, HashMap};
 use std::io::{Seek, Write};
 use std::path::Path;
 
+use oberon_protocol::catalogue::schema::{self, FieldDoc};
 use oberon_protocol::payloads::payload_codec;
-use oberon_protocol::HeaderRef;
+use oberon_protocol::{units, HeaderRef};
 use serde_json::{json, Value};
 
 use crate::filter::Selection;
@@ -83,11 +88,34 @@ pub fn jsonl_value(rec: &LogRecord, h: &HeaderRef<'_>) -> Value {
     v
 }
 
-/// One human line for `log cat`.
-pub fn cat_line(rec: &LogRecord, h: &HeaderRef<'_>) -> String {
+/// The fields (with units) of each payload type seen, read once from its
+/// schema, for showing values with their units.
+#[derive(Debug, Default)]
+pub struct FieldUnits {
+    by_schema: HashMap<u32, Vec<FieldDoc>>,
+}
+
+impl FieldUnits {
+    /// `value` (a payload of `schema_id`) as `field=value unit` pairs.
+    pub fn show(&mut self, schema_id: u32, value: &Value) -> String {
+        let fields = self.by_schema.entry(schema_id).or_insert_with(|| {
+            payload_codec(schema_id).map_or_else(Vec::new, |c| schema::fields(&(c.json_schema)()))
+        });
+        let unit_of = |path: &str| {
+            fields
+                .iter()
+                .find(|f| f.path == path)
+                .and_then(|f| f.unit.clone())
+        };
+        units::with_units(value, &unit_of)
+    }
+}
+
+/// One human line for `log cat`: the payload's values with their units.
+pub fn cat_line(rec: &LogRecord, h: &HeaderRef<'_>, units: &mut FieldUnits) -> String {
     let (decoded, _) = payload_json(h.schema, rec.frame.payload());
     let payload = match decoded {
-        Some(v) => v.to_string(),
+        Some(v) => units.show(h.schema, &v),
         None => format!(
             "<{} bytes, schema {:#010x}>",
             rec.frame.payload().len(),
@@ -142,31 +170,57 @@ pub fn export_jsonl(
     })
 }
 
-/// A JSON Schema inferred from one value (the first message of a channel).
-pub fn infer_schema(v: &Value) -> Value {
-    match v {
-        Value::Null => json!({}),
-        Value::Bool(_) => json!({"type": "boolean"}),
-        Value::Number(_) => json!({"type": "number"}),
-        Value::String(_) => json!({"type": "string"}),
-        Value::Array(a) => match a.first() {
-            Some(first) => json!({"type": "array", "items": infer_schema(first)}),
-            None => json!({"type": "array"}),
+/// The MCAP schema name of frames exported undecoded.
+pub const RAW_FRAME: &str = "RawFrame";
+
+/// The JSON Schema of a frame exported undecoded: its header and its
+/// payload in hex.
+pub fn raw_frame_schema() -> Value {
+    json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": RAW_FRAME,
+        "description": "A frame whose schema id is not in the catalogue, or whose payload does not decode as its type: its header and its payload bytes, undecoded.",
+        "type": "object",
+        "properties": {
+            "header": {
+                "type": "object",
+                "properties": {
+                    "name": {"type": "string"},
+                    "source": {"type": "string"},
+                    "dest": {"type": ["string", "null"]},
+                    "seq": {"type": "integer", "minimum": 0},
+                    "stamp": {"type": "integer", "minimum": 0, "description": "Unit: ns."},
+                    "schema": {"type": "integer", "minimum": 0}
+                },
+                "required": ["name", "source", "dest", "seq", "stamp", "schema"],
+                "additionalProperties": false
+            },
+            "payload_hex": {"type": "string", "pattern": "^([0-9a-f]{2})*$"}
         },
-        Value::Object(m) => {
-            let props: serde_json::Map<String, Value> = m
-                .iter()
-                .map(|(k, v)| (k.clone(), infer_schema(v)))
-                .collect();
-            json!({"type": "object", "properties": props})
-        }
-    }
+        "required": ["header", "payload_hex"],
+        "additionalProperties": false
+    })
 }
 
-/// Writes MCAP with `json` message encoding and `jsonschema` schemas.
-/// Each message is its decoded payload; one that cannot be decoded is
-/// `{"payload_hex": ...}`. The schema of a channel is inferred from its
-/// first message (our payload types have no other description at run time).
+fn raw_frame(h: &HeaderRef<'_>, payload: &[u8]) -> Value {
+    json!({
+        "header": {
+            "name": h.name,
+            "source": h.source,
+            "dest": h.dest,
+            "seq": h.seq,
+            "stamp": h.stamp,
+            "schema": h.schema,
+        },
+        "payload_hex": to_hex(payload),
+    })
+}
+
+/// Writes MCAP with `json` message encoding and `jsonschema` schemas: each
+/// channel (name, source, payload type) carries its type's strict schema
+/// from the catalogue, each message its decoded payload. A frame the
+/// catalogue cannot decode goes, raw and with its header, to a channel
+/// of schema [`RAW_FRAME`].
 pub fn export_mcap_json<W: Write + Seek>(
     path: &Path,
     selection: &Selection,
@@ -178,30 +232,40 @@ pub fn export_mcap_json<W: Write + Seek>(
         .compression_threads(0)
         .create(out)
         .map_err(|e| LogError::mcap(out_name, "cannot start", e))?;
-    let mut channels: HashMap<(String, String, u32), u16> = HashMap::new();
+    let mcap_err = |e| LogError::mcap(out_name, "cannot write", e);
+    // One MCAP schema per payload type (and one for raw frames).
+    let mut schemas: HashMap<Option<u32>, u16> = HashMap::new();
+    let mut channels: HashMap<(String, String, u32, bool), u16> = HashMap::new();
     let report = for_each(path, selection, |rec, h| {
         let payload = rec.frame.payload();
-        let value = match payload_json(h.schema, payload).0 {
-            Some(v) => v,
-            None => json!({"payload_hex": to_hex(payload)}),
-        };
-        let k = (h.name.to_owned(), h.source.to_owned(), h.schema);
+        let codec = payload_codec(h.schema);
+        let decoded = codec.and_then(|c| (c.to_json)(payload).ok());
+        let raw = decoded.is_none();
+        let value = decoded.unwrap_or_else(|| raw_frame(h, payload));
+        let k = (h.name.to_owned(), h.source.to_owned(), h.schema, raw);
         let channel = match channels.get(&k) {
             Some(&id) => id,
             None => {
-                let type_name = payload_codec(h.schema).map_or("unknown", |c| c.type_name);
-                let mut schema = infer_schema(&value);
-                schema["title"] = Value::String(type_name.to_owned());
-                schema["$schema"] = json!("https://json-schema.org/draft/2020-12/schema");
-                let sid = writer
-                    .add_schema(type_name, "jsonschema", schema.to_string().as_bytes())
-                    .map_err(|e| LogError::mcap(out_name, "cannot write", e))?;
+                let (key, type_name, schema) = match codec.filter(|_| !raw) {
+                    Some(c) => (Some(c.schema), c.type_name, (c.json_schema)()),
+                    None => (None, RAW_FRAME, raw_frame_schema()),
+                };
+                let sid = match schemas.get(&key) {
+                    Some(&sid) => sid,
+                    None => {
+                        let sid = writer
+                            .add_schema(type_name, "jsonschema", schema.to_string().as_bytes())
+                            .map_err(mcap_err)?;
+                        schemas.insert(key, sid);
+                        sid
+                    }
+                };
                 let mut meta = BTreeMap::new();
                 meta.insert("source".to_owned(), h.source.to_owned());
                 meta.insert("schema_id".to_owned(), h.schema.to_string());
                 let id = writer
                     .add_channel(sid, h.name, "json", &meta)
-                    .map_err(|e| LogError::mcap(out_name, "cannot write", e))?;
+                    .map_err(mcap_err)?;
                 channels.insert(k, id);
                 id
             }
@@ -214,7 +278,7 @@ pub fn export_mcap_json<W: Write + Seek>(
         };
         writer
             .write_to_known_channel(&header, value.to_string().as_bytes())
-            .map_err(|e| LogError::mcap(out_name, "cannot write", e))
+            .map_err(mcap_err)
     })?;
     writer
         .finish()

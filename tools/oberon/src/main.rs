@@ -30,6 +30,8 @@ enum Command {
     Spy(cmd::spy::SpyArgs),
     /// Send one message: NAME FIELD=VALUE...
     Pub(cmd::publish::PubArgs),
+    /// The message catalogue: list, show NAME (fields, units, schema), doc.
+    Msg(cmd::msg::MsgArgs),
     /// Measure latency, throughput and fan-out against a zenoh baseline.
     Bench(bench::BenchArgs),
     /// Run the mapper (GPF and AMF side by side) on the bus.
@@ -67,6 +69,7 @@ fn main() -> std::process::ExitCode {
         Command::Status(args) => cmd::status::run(args),
         Command::Spy(args) => cmd::spy::run(args),
         Command::Pub(args) => cmd::publish::run(args),
+        Command::Msg(args) => cmd::msg::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Gpf(args) => cmd::gpf::run(args),
         Command::Map(args) => cmd::map::run(args),

@@ -40,7 +40,8 @@ impl Filters {
 pub enum Format {
     /// One JSON object per line: t, name, source, dest, seq, stamp, schema, payload.
     Jsonl,
-    /// MCAP with JSON messages and JSON Schema schemas (Foxglove, mcap Python).
+    /// MCAP with JSON messages and the catalogue's strict JSON Schemas
+    /// (Foxglove, mcap Python); undecodable frames raw with their header.
     McapJson,
 }
 
@@ -55,7 +56,7 @@ pub enum LogCommand {
         #[arg(long)]
         scan: bool,
     },
-    /// One decoded line per message.
+    /// One decoded line per message, values with their units.
     Cat {
         file: PathBuf,
         #[command(flatten)]
@@ -113,8 +114,9 @@ pub fn run(args: LogArgs) -> anyhow::Result<()> {
             let sel = filters.selection()?;
             let stdout = std::io::stdout();
             let mut out = std::io::BufWriter::new(stdout.lock());
+            let mut units = export::FieldUnits::default();
             let report = export::for_each(&file, &sel, |rec, h| {
-                writeln!(out, "{}", export::cat_line(rec, h)).map_err(|e| {
+                writeln!(out, "{}", export::cat_line(rec, h, &mut units)).map_err(|e| {
                     oberon_logfile::LogError::Output {
                         reason: e.to_string(),
                     }

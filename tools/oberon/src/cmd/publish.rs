@@ -1,16 +1,20 @@
 //! `oberon pub NAME FIELD=VALUE...`: send one message from the shell.
-//! A known name is encoded as its payload type, values with a unit suffix
-//! (`heading=90deg`) converted into the field's unit; an unknown name is
-//! an error unless `--raw` sends it as a KeyValues record. Any refusal,
-//! here or reported back by the hub, exits non-zero.
+//! A known name is encoded as its payload type, each value typed by the
+//! catalogue's schema (numbers with a unit suffix, `heading=90deg`,
+//! converted into the field's unit); an unknown field, a missing required
+//! one or a wrong type is an error naming it. An unknown name is an error
+//! unless `--raw` sends it as a KeyValues record. Any refusal, here or
+//! reported back by the hub, exits non-zero.
 
 use std::time::Duration;
 
 use anyhow::{bail, Context};
 use clap::Args;
 use oberon_client::{Comms, CommsEvent};
-use oberon_protocol::payloads::{message_info, KeyValues};
+use oberon_protocol::catalogue::{self, schema, schema::FieldDoc};
+use oberon_protocol::payloads::KeyValues;
 use oberon_protocol::{codec, names, units, Payload};
+use serde_json::{json, Value};
 
 use super::client_args::ClientArgs;
 
@@ -47,71 +51,68 @@ pub fn parse_fields(fields: &[String]) -> anyhow::Result<Vec<(String, String)>> 
         .collect()
 }
 
-/// Units of the fields that have one, per message (SI and radians, as on
-/// the wire). Temporary: the message catalogue replaces it.
-const FIELD_UNITS: &[(&str, &str, &str)] = &[
-    ("SIM_TRUTH", "x", "m"),
-    ("SIM_TRUTH", "y", "m"),
-    ("SIM_TRUTH", "depth", "m"),
-    ("SIM_TRUTH", "psi", "rad"),
-    ("SIM_TRUTH", "surge", "m/s"),
-    ("SIM_TRUTH", "yaw_rate", "rad/s"),
-    ("YAW_RATE", "rate", "rad/s"),
-    ("HEADING", "heading", "rad"),
-    ("HEADING", "sigma", "rad"),
-    ("DEPTH", "depth", "m"),
-    ("DEPTH", "sigma", "m"),
-    ("SONAR_PING", "bearing", "rad"),
-    ("SONAR_PING", "max_range", "m"),
-    ("PRINCIPAL_RETURN", "bearing", "rad"),
-    ("PRINCIPAL_RETURN", "range", "m"),
-    ("LANDMARK_OBS", "range", "m"),
-    ("LANDMARK_OBS", "bearing", "rad"),
-    ("LANDMARK_OBS", "sigma_range", "m"),
-    ("LANDMARK_OBS", "sigma_bearing", "rad"),
-    ("LANDMARK_OBS", "heading", "rad"),
-    ("LANDMARK_OBS", "sigma_heading", "rad"),
-    ("PID_SETPOINT", "heading", "rad"),
-    ("PID_SETPOINT", "depth", "m"),
-    ("VEHICLE_POSE", "x", "m"),
-    ("VEHICLE_POSE", "y", "m"),
+/// JSON types a schema field may have besides an enum's values.
+const JSON_TYPES: &[&str] = &[
+    "number", "integer", "string", "boolean", "array", "object", "any", "null",
 ];
 
-/// The unit of `field` (dotted path) of message `name`, when it has one.
-fn field_unit(name: &str, field: &str) -> Option<&'static str> {
-    FIELD_UNITS
-        .iter()
-        .find(|(m, f, _)| *m == name && *f == field)
-        .map(|(_, _, u)| *u)
-}
-
-/// One value: a quantity in the field's unit when the field has one,
-/// else JSON when it parses, else the string itself.
-fn field_value(key: &str, raw: &str, unit: Option<&str>) -> anyhow::Result<serde_json::Value> {
-    if let Some(unit) = unit {
-        let v =
-            units::parse_quantity(raw, unit).map_err(|e| anyhow::anyhow!("field {key}: {e}"))?;
-        return Ok(serde_json::json!(v));
+/// One value typed by its field: a number in the field's unit (suffixes
+/// converted), an integer, a boolean, one of an enum's values, a string
+/// as given, JSON for arrays and records; `null` where the field is nullable.
+fn field_value(name: &str, field: &FieldDoc, raw: &str) -> anyhow::Result<Value> {
+    let alternatives: Vec<&str> = field.ty.split('|').collect();
+    let key = &field.path;
+    if raw == "null" && alternatives.contains(&"null") {
+        return Ok(Value::Null);
     }
-    Ok(serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.to_owned())))
+    let wrong = |what: &str| anyhow::anyhow!("{name}: field {key} takes {what}, not {raw:?}");
+    if !alternatives.iter().all(|t| JSON_TYPES.contains(t)) {
+        let values: Vec<&str> = alternatives.into_iter().filter(|t| *t != "null").collect();
+        return if values.contains(&raw) {
+            Ok(Value::String(raw.to_owned()))
+        } else {
+            Err(wrong(&format!("one of {}", values.join(", "))))
+        };
+    }
+    match alternatives.iter().find(|t| **t != "null").copied() {
+        Some("number") => {
+            let unit = field.unit.as_deref().unwrap_or("1");
+            let v = units::parse_quantity(raw, unit)
+                .map_err(|e| anyhow::anyhow!("{name}: field {key} (in {unit}): {e}"))?;
+            Ok(json!(v))
+        }
+        Some("integer") => raw
+            .parse::<i64>()
+            .map(|v| json!(v))
+            .or_else(|_| raw.parse::<u64>().map(|v| json!(v)))
+            .map_err(|_| wrong("an integer")),
+        Some("boolean") => match raw {
+            "true" => Ok(Value::Bool(true)),
+            "false" => Ok(Value::Bool(false)),
+            _ => Err(wrong("true or false")),
+        },
+        Some("string") => Ok(Value::String(raw.to_owned())),
+        Some(other) => serde_json::from_str(raw).map_err(|_| wrong(&format!("JSON ({other})"))),
+        None => Err(wrong("nothing")),
+    }
 }
 
-/// Builds a JSON object from pairs, nesting dotted keys; `unit_of` gives a
-/// field's unit.
+/// Builds a JSON object from pairs, nesting dotted keys; each value is
+/// made by `value_of(key, raw)`.
 pub fn fields_to_json(
     pairs: &[(String, String)],
-    unit_of: impl Fn(&str) -> Option<&'static str>,
-) -> anyhow::Result<serde_json::Value> {
+    value_of: impl Fn(&str, &str) -> anyhow::Result<Value>,
+) -> anyhow::Result<Value> {
     let mut root = serde_json::Map::new();
     for (key, raw) in pairs {
-        let value = field_value(key, raw, unit_of(key))?;
+        let value = value_of(key, raw)?;
         let mut parts: Vec<&str> = key.split('.').collect();
         let last = parts.pop().unwrap_or_default();
         let mut node = &mut root;
         for part in parts {
             let entry = node
                 .entry(part.to_owned())
-                .or_insert_with(|| serde_json::Value::Object(serde_json::Map::new()));
+                .or_insert_with(|| Value::Object(serde_json::Map::new()));
             node = entry.as_object_mut().with_context(|| {
                 format!("field {key:?}: {part:?} is set both as a value and a record")
             })?;
@@ -120,19 +121,61 @@ pub fn fields_to_json(
             bail!("field {key:?} given twice");
         }
     }
-    Ok(serde_json::Value::Object(root))
+    Ok(Value::Object(root))
 }
 
-/// The payload bytes and schema id for NAME with these fields. A name
-/// outside the catalogue needs `raw` (a KeyValues record); a catalogue
-/// name refuses it.
+/// The record at a dotted path of `root`, when it is one.
+fn record_at<'a>(
+    root: &'a mut Value,
+    path: &str,
+) -> Option<&'a mut serde_json::Map<String, Value>> {
+    let mut node = root;
+    if !path.is_empty() {
+        for part in path.split('.') {
+            node = node.get_mut(part)?;
+        }
+    }
+    node.as_object_mut()
+}
+
+/// Fills every nullable field left out with `null` (absent means "no
+/// value", as the strict schema spells it) and names the required ones
+/// left out, in every record the fields reach.
+fn complete(name: &str, fields: &[FieldDoc], json: &mut Value) -> anyhow::Result<()> {
+    let mut missing = Vec::new();
+    for f in fields.iter().filter(|f| !f.path.contains("[]")) {
+        let (parent, key) = f.path.rsplit_once('.').unwrap_or(("", &f.path));
+        let Some(record) = record_at(json, parent) else {
+            continue;
+        };
+        if record.contains_key(key) {
+            continue;
+        }
+        if f.ty.split('|').any(|t| t == "null") {
+            record.insert(key.to_owned(), Value::Null);
+        } else {
+            missing.push(f.path.as_str());
+        }
+    }
+    if !missing.is_empty() {
+        bail!(
+            "{name}: missing required field(s) {} (`oberon msg show {name}` lists them)",
+            missing.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// The payload bytes and schema id for NAME with these fields, typed by
+/// the catalogue's schema. A name outside the catalogue needs `raw` (a
+/// KeyValues record); a catalogue name refuses it.
 pub fn encode_payload(
     name: &str,
     pairs: &[(String, String)],
     raw: bool,
 ) -> anyhow::Result<(u32, Vec<u8>)> {
     if raw {
-        if message_info(name).is_some() {
+        if catalogue::message(name).is_some() {
             bail!("{name} is a catalogue message: send it without --raw");
         }
         let record = KeyValues {
@@ -143,8 +186,24 @@ pub fn encode_payload(
     }
     let info = super::msg::find_message(name)
         .map_err(|e| anyhow::anyhow!("{e}; --raw sends a generic KeyValues record"))?;
-    let json = fields_to_json(pairs, |field| field_unit(name, field))
-        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let fields = super::msg::fields_of(info);
+    let mut json = fields_to_json(pairs, |key, raw| {
+        let field = schema::field(&fields, key).ok_or_else(|| {
+            let known: Vec<&str> = fields
+                .iter()
+                .filter(|f| !f.path.contains("[]"))
+                .map(|f| f.path.as_str())
+                .collect();
+            anyhow::anyhow!(
+                "{name} has no field {key}; its fields: {}",
+                known.join(", ")
+            )
+        })?;
+        field_value(name, field, raw)
+    })?;
+    complete(name, &fields, &mut json)?;
+    // serde, strict as the schema, has the last word: nothing it refuses
+    // is sent.
     let bytes = (info.codec.from_json)(json)
         .map_err(|e| anyhow::anyhow!("{name} ({}): {e}", info.codec.type_name))?;
     Ok((info.codec.schema, bytes))
@@ -197,7 +256,7 @@ mod tests {
     }
 
     fn decode(name: &str, bytes: &[u8]) -> serde_json::Value {
-        let info = message_info(name).expect("known");
+        let info = catalogue::message(name).expect("known");
         (info.codec.to_json)(bytes).expect("decodes")
     }
 
@@ -251,6 +310,34 @@ mod tests {
     }
 
     #[test]
+    fn unknown_fields_and_wrong_types_are_named() {
+        let e = encode_payload(
+            "HEADING",
+            &pairs(&["heading=1", "sigma=0", "colour=red"]),
+            false,
+        )
+        .expect_err("unknown field")
+        .to_string();
+        assert!(e.contains("colour") && e.contains("sigma"), "{e}");
+        let e = encode_payload("PID_SETPOINT", &pairs(&["mode=sideways"]), false)
+            .expect_err("not a mode")
+            .to_string();
+        assert!(e.contains("mode") && e.contains("helm"), "{e}");
+        let e = encode_payload("VSI_QUERY", &pairs(&["variable=HEADING", "x=1"]), false)
+            .expect_err("unknown field")
+            .to_string();
+        assert!(e.contains(" x"), "{e}");
+        let e = encode_payload("PID_STATUS", &pairs(&["waypoint=two"]), false)
+            .expect_err("not an integer")
+            .to_string();
+        assert!(e.contains("waypoint") && e.contains("integer"), "{e}");
+        let e = encode_payload("PID_GAINS", &pairs(&["axis=depth", "kp=1"]), false)
+            .expect_err("ki, kd missing")
+            .to_string();
+        assert!(e.contains("ki") && e.contains("kd"), "{e}");
+    }
+
+    #[test]
     fn unknown_name_needs_raw_and_lists_the_nearest() {
         let e = encode_payload("HEADNG", &pairs(&["heading=1"]), false)
             .expect_err("unknown")
@@ -262,8 +349,24 @@ mod tests {
         let (schema, _) = encode_payload("MY_THING", &pairs(&["a=1", "b=x"]), true).expect("ok");
         assert_eq!(schema, KeyValues::SCHEMA);
         assert!(encode_payload("HEADING", &pairs(&["a=1"]), true).is_err());
-        let json = fields_to_json(&pairs(&["output.port=0.5", "output.vertical=1"]), |_| None)
-            .expect("ok");
-        assert_eq!(json["output"]["port"], 0.5);
+        let (_, bytes) = encode_payload(
+            "PID_STATUS",
+            &pairs(&[
+                "mode=off",
+                "heading_setpoint=0",
+                "depth_setpoint=1m",
+                "surge_setpoint=0",
+                "heading_error=0",
+                "depth_error=0",
+                "output.port=0.5",
+                "output.starboard=0",
+                "output.vertical=1",
+            ]),
+            false,
+        )
+        .expect("dotted fields nest; optional fields may be left out");
+        let v = decode("PID_STATUS", &bytes);
+        assert_eq!(v["output"]["port"], 0.5);
+        assert_eq!(v["waypoint"], serde_json::Value::Null);
     }
 }

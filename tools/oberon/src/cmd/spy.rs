@@ -1,5 +1,6 @@
-//! `oberon spy`: live messages, decoded where the type is known, with the
-//! rate of each name (as MOOS's uXMS).
+//! `oberon spy`: live messages, decoded where the type is known and shown
+//! with their units, with the rate of each name (as MOOS's uXMS); `--json`
+//! keeps the payload as JSON (SI units and radians).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -7,6 +8,7 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use oberon_client::{Comms, RawMessage};
+use oberon_logfile::export::FieldUnits;
 use oberon_protocol::payloads::payload_to_json;
 
 use super::client_args::ClientArgs;
@@ -91,6 +93,7 @@ async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> 
     tokio::pin!(shutdown);
     let mut stdout = std::io::stdout().lock();
     let mut seen = 0u64;
+    let mut units = FieldUnits::default();
     loop {
         let msg = tokio::select! {
             m = sub.recv() => m,
@@ -108,7 +111,7 @@ async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> 
         let line = if args.json {
             json_line(&msg, rate)
         } else {
-            text_line(&msg, rate, started)
+            text_line(&msg, rate, started, &mut units)
         };
         // A closed pipe (spy | head) ends the spy quietly.
         if writeln!(stdout, "{line}").is_err() {
@@ -152,11 +155,11 @@ fn json_line(msg: &RawMessage, rate: f64) -> String {
     .to_string()
 }
 
-fn text_line(msg: &RawMessage, rate: f64, started: Instant) -> String {
+fn text_line(msg: &RawMessage, rate: f64, started: Instant, units: &mut FieldUnits) -> String {
     let h = msg.header();
     let payload = match payload_to_json(h.name, h.schema, msg.payload()) {
         Ok(v) => {
-            let mut s = v.to_string();
+            let mut s = units.show(h.schema, &v);
             if s.len() > 200 {
                 let mut cut = 200;
                 while !s.is_char_boundary(cut) {
