@@ -64,14 +64,14 @@ fn the_truth(log: &Path) -> std::collections::HashMap<u64, (f64, f64)> {
     let out = Command::new(OBERON)
         .args([
             "log",
-            "cat",
+            "export",
             log.to_str().expect("utf-8"),
             "--only",
             "SIM_WORLD",
         ])
         .env("RUST_LOG", "warn")
         .output()
-        .expect("run oberon log cat");
+        .expect("run oberon log export");
     assert!(
         out.status.success(),
         "{}",
@@ -79,9 +79,8 @@ fn the_truth(log: &Path) -> std::collections::HashMap<u64, (f64, f64)> {
     );
     let text = String::from_utf8_lossy(&out.stdout);
     let line = text.lines().next().expect("a SIM_WORLD");
-    let json = &line[line.find('{').expect("a JSON payload")..];
-    let v: Value = serde_json::from_str(json).expect("JSON");
-    v["landmarks"]
+    let v: Value = serde_json::from_str(line).expect("a JSON line");
+    v["payload"]["landmarks"]
         .as_array()
         .expect("landmarks")
         .iter()
