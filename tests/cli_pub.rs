@@ -28,6 +28,28 @@ async fn heading_in_degrees_arrives_in_radians() {
     let mut setpoints = watcher.subscribe(&PID_SETPOINT);
     headings.ready().await;
     setpoints.ready().await;
+    // spy shows what arrives with its units.
+    let mut spy = common::Proc::spawn(&["spy", "--hub", &hub.addr, "--count", "1", "HEADING"]);
+    let spy_out = spy.child.stdout.take().expect("stdout");
+    within("spy subscribes", async {
+        loop {
+            let status = oberon(&["status", "--hub", &hub.addr, "--json"]);
+            let doc: serde_json::Value = serde_json::from_slice(&status.stdout).unwrap_or_default();
+            let subscribed = doc["processes"].as_array().is_some_and(|ps| {
+                ps.iter().any(|p| {
+                    p["name"].as_str().is_some_and(|n| n.starts_with("spy-"))
+                        && p["subscriptions"]
+                            .as_array()
+                            .is_some_and(|s| s.iter().any(|s| s["name"] == "HEADING"))
+                })
+            });
+            if subscribed {
+                break;
+            }
+            tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+        }
+    })
+    .await;
     let out = oberon(&[
         "pub",
         "--hub",
@@ -47,6 +69,18 @@ async fn heading_in_degrees_arrives_in_radians() {
         got.value
     );
     assert!((got.value.sigma - 0.5f64.to_radians()).abs() < 1e-12);
+    let shown = tokio::task::spawn_blocking(move || {
+        let mut text = String::new();
+        let _ = std::io::Read::read_to_string(&mut { spy_out }, &mut text);
+        text
+    })
+    .await
+    .expect("spy output");
+    let pi_2 = serde_json::json!(std::f64::consts::FRAC_PI_2);
+    assert!(
+        shown.contains(&format!("heading={pi_2} rad")),
+        "spy shows no unit: {shown}"
+    );
     let out = oberon(&[
         "pub",
         "--hub",

@@ -504,6 +504,22 @@ print(n)
     assert_eq!(text(&py.stdout).trim(), "500");
 }
 
+#[test]
+fn log_cat_shows_each_value_with_its_unit() {
+    let scratch = Scratch::new("log-cat-units");
+    let log = scratch.path("a.mcap");
+    make_log(&log, &["sampler"], 3);
+    let out = oberon(&["log", "cat", log.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let lines = text(&out.stdout);
+    assert_eq!(lines.lines().count(), 3, "{lines}");
+    for (i, line) in lines.lines().enumerate() {
+        let heading = format!("heading={} rad", serde_json::json!(i as f64 * 0.1));
+        assert!(line.contains(&heading), "{heading:?} not in {line:?}");
+        assert!(line.contains("sigma=0.01 rad"), "{line}");
+    }
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn playback_refuses_live_sources_unless_forced_and_keeps_stamps_on_request() {
     let scratch = Scratch::new("log-play");
