@@ -219,7 +219,7 @@ fn set_reaches_the_processes_and_an_unknown_key_is_refused() {
     for (set, want) in [
         ("psd.lisen=127.0.0.1:0", "--set psd.lisen: unknown field `lisen`"),
         ("mission.time_scale=0", "--set mission.time_scale: must be in (0, 100]"),
-        ("sim.truth_rate=fast", "--set sim.truth_rate: invalid type: string \"fast\""),
+        ("sim.truth_rate=fast", "--set sim.truth_rate: \"fast\" is not a number with an optional unit"),
         ("process.nobody.enabled=false", "--set process.nobody.enabled=false: none of the 1 [[process]] tables has name = \"nobody\""),
     ] {
         for check in [false, true] {

@@ -3,9 +3,10 @@
 
 use bytes::BytesMut;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use oberon_protocol::codec::Layout;
 use oberon_protocol::frame::{encode_message_raw, split_frame};
-use oberon_protocol::payloads::Heading;
-use oberon_protocol::{codec, HeaderRef};
+use oberon_protocol::payloads::{Heading, LandmarkObs, SonarPing};
+use oberon_protocol::{codec, Header, HeaderRef};
 
 fn header(seq: u64) -> HeaderRef<'static> {
     HeaderRef {
@@ -68,5 +69,71 @@ fn codec_bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, codec_bench);
+/// What protocol 2's fixed-int layout costs against protocol 1's varint
+/// layout: bytes per message (printed once) and encode + decode time.
+fn layout_bench(c: &mut Criterion) {
+    let obs = LandmarkObs {
+        range: 4.5,
+        bearing: -0.25,
+        sigma_range: 0.1,
+        sigma_bearing: 0.02,
+        heading: 1.0,
+        sigma_heading: 0.01,
+        label: Some(3),
+    };
+    let ping = SonarPing {
+        bearing: 0.3,
+        max_range: 30.0,
+        bins: (0..400).map(|i| (i % 200) as u8).collect(),
+    };
+    let head = header(123_456);
+    let mut group = c.benchmark_group("layout");
+    group.throughput(Throughput::Elements(1));
+    for layout in [Layout::Varint, Layout::Fixint] {
+        let tag = match layout {
+            Layout::Varint => "v1_varint",
+            Layout::Fixint => "v2_fixint",
+        };
+        let sizes = [
+            (
+                "header",
+                codec::encode_to_vec_in(layout, &head, "h")
+                    .expect("enc")
+                    .len(),
+            ),
+            (
+                "LandmarkObs",
+                codec::encode_to_vec_in(layout, &obs, "p")
+                    .expect("enc")
+                    .len(),
+            ),
+            (
+                "SonarPing400",
+                codec::encode_to_vec_in(layout, &ping, "p")
+                    .expect("enc")
+                    .len(),
+            ),
+        ];
+        println!("bytes {tag}: {sizes:?}");
+        group.bench_function(format!("{tag}/header+LandmarkObs"), |b| {
+            b.iter(|| {
+                let h = codec::encode_to_vec_in(layout, &head, "h").expect("enc");
+                let p = codec::encode_to_vec_in(layout, &obs, "p").expect("enc");
+                let back: Header = codec::decode_exact_in(layout, &h, "h").expect("dec");
+                let o: LandmarkObs = codec::decode_exact_in(layout, &p, "p").expect("dec");
+                back.seq as f64 + o.range
+            })
+        });
+        group.bench_function(format!("{tag}/SonarPing400"), |b| {
+            b.iter(|| {
+                let p = codec::encode_to_vec_in(layout, &ping, "p").expect("enc");
+                let back: SonarPing = codec::decode_exact_in(layout, &p, "p").expect("dec");
+                back.bins.len()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, codec_bench, layout_bench);
 criterion_main!(benches);
