@@ -15,6 +15,20 @@
 //!    ([`AcrmPairer::note_motion`]) after the earlier one was taken, and
 //!    [`PairingRule::use_still_windows`] is set.
 //!
+//! 3. **bridged by odometry** (this suite's generalisation, for vehicles that carry
+//!    odometry): an observation left unpaired when its frame closed is related to the
+//!    next unpaired observation of another landmark through the vehicle's dead-reckoned
+//!    displacement `d` between the two times, `z_r = d + r_j u_j - r_i u_i`, with the
+//!    displacement's covariance added to eq. 6.4 ([`bridged_observation`]). The
+//!    thesis's condition is the special case `d = 0` with zero covariance. To keep the
+//!    relative observations independent, as the RMF assumes (4.3.8): each VLM
+//!    observation is in at most one pairing, the odometry intervals of two bridges
+//!    never overlap (a bridge starts no earlier than the previous one ended, so no
+//!    odometry step is counted twice), and the two observations are at most
+//!    [`PairingRule::max_bridge_gap`] seconds apart (dead-reckoning error grows with
+//!    the gap and its linear model stops holding). The heading samples inside the
+//!    interval are independent of the two observations' own heading samples.
+//!
 //! With [`PairingPolicy::Disjoint`] (the default) each VLM observation is used in at
 //! most one ACRM observation, so the ACRM observations do not share range or bearing
 //! errors; their only common error is the heading error when two pairs are referenced
@@ -96,6 +110,49 @@ pub fn acrm_observation(
     })
 }
 
+/// The vehicle's dead-reckoned position at an observation's time: the cumulative
+/// displacement since the start of the run and its cumulative covariance. Steps are
+/// independent, so the displacement between two marks has covariance `C_2 - C_1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(non_snake_case)]
+pub struct OdoMark {
+    /// Cumulative dead-reckoned position [m].
+    pub p: Vector2<f64>,
+    /// Cumulative covariance of `p` [m^2].
+    pub C: Matrix2<f64>,
+}
+
+/// The ACRM observation of `p_r(i,j)` from observations at two vehicle poses related
+/// by odometry: eq. 6.2-6.5 at each pose plus the displacement `b.p - a.p` between
+/// them, whose covariance `b.C - a.C` adds to `R_r`.
+#[allow(non_snake_case)]
+pub fn bridged_observation(
+    i: LandmarkId,
+    obs_i: &VlmObservation,
+    odo_i: &OdoMark,
+    j: LandmarkId,
+    obs_j: &VlmObservation,
+    odo_j: &OdoMark,
+) -> Result<AcrmObservation, GpfError> {
+    // a heading sample shared by both (a held heading) keeps its cross term
+    let mut z = acrm_observation(i, obs_i, j, obs_j)?;
+    let d = odo_j.p - odo_i.p;
+    let c = crate::linalg::sym2(&(odo_j.C - odo_i.C));
+    if !(d.iter().all(|v| v.is_finite())
+        && c.iter().all(|v| v.is_finite())
+        && c[(0, 0)] >= 0.0
+        && c[(1, 1)] >= 0.0)
+    {
+        return Err(GpfError::InvalidObservation(format!(
+            "odometry displacement between t={} and t={} is not valid",
+            obs_i.t, obs_j.t
+        )));
+    }
+    z.z_r += d;
+    z.R_r = crate::linalg::sym2(&(z.R_r + c));
+    Ok(z)
+}
+
 /// Which pairs of admissible VLM observations are turned into ACRM observations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -116,6 +173,21 @@ pub struct PairingRule {
     pub use_still_windows: bool,
     /// Disjoint or all pairs.
     pub policy: PairingPolicy,
+    /// Bridge unpaired observations through odometry when the observations carry an
+    /// [`OdoMark`] (Disjoint policy only; see the module documentation).
+    #[serde(default = "yes")]
+    pub bridge: bool,
+    /// Longest time between the two observations of a bridge [s].
+    #[serde(default = "default_bridge_gap")]
+    pub max_bridge_gap: f64,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn default_bridge_gap() -> f64 {
+    10.0
 }
 
 impl Default for PairingRule {
@@ -124,6 +196,8 @@ impl Default for PairingRule {
             simultaneity: 1e-3,
             use_still_windows: true,
             policy: PairingPolicy::Disjoint,
+            bridge: true,
+            max_bridge_gap: default_bridge_gap(),
         }
     }
 }
@@ -132,6 +206,7 @@ impl Default for PairingRule {
 struct Pending {
     id: LandmarkId,
     obs: VlmObservation,
+    odo: Option<OdoMark>,
 }
 
 /// Buffers VLM observations taken at the current vehicle pose and emits ACRM
@@ -142,6 +217,11 @@ pub struct AcrmPairer {
     rule: PairingRule,
     pending: Vec<Pending>,
     moved_at: f64,
+    /// The latest observation that left the pending buffer unpaired (bridge start).
+    candidate: Option<Pending>,
+    /// End time of the last bridge: the next one may not start before it.
+    bridge_end: f64,
+    bridges: u64,
 }
 
 impl AcrmPairer {
@@ -151,6 +231,9 @@ impl AcrmPairer {
             rule,
             pending: Vec::new(),
             moved_at: f64::NEG_INFINITY,
+            candidate: None,
+            bridge_end: f64::NEG_INFINITY,
+            bridges: 0,
         }
     }
 
@@ -172,6 +255,11 @@ impl AcrmPairer {
         self.pending.len()
     }
 
+    /// Bridged ACRM observations formed so far.
+    pub fn bridges(&self) -> u64 {
+        self.bridges
+    }
+
     /// Adds the observation `obs` of landmark `id` and appends the ACRM observations it
     /// completes to `out`.
     pub fn push(
@@ -180,16 +268,43 @@ impl AcrmPairer {
         obs: VlmObservation,
         out: &mut Vec<AcrmObservation>,
     ) -> Result<(), GpfError> {
+        self.push_with_odometry(id, obs, None, out)
+    }
+
+    /// [`AcrmPairer::push`] for an observation with the vehicle's dead-reckoned
+    /// position at its time, which makes it eligible for a bridge.
+    pub fn push_with_odometry(
+        &mut self,
+        id: LandmarkId,
+        obs: VlmObservation,
+        odo: Option<OdoMark>,
+        out: &mut Vec<AcrmObservation>,
+    ) -> Result<(), GpfError> {
         obs.validate()?;
         let tol = self.rule.simultaneity;
         let still = self.rule.use_still_windows;
         let moved_at = self.moved_at;
-        // drop what the pairing rule no longer admits
-        self.pending.retain(|p| {
+        // drop what the pairing rule no longer admits: an observation that leaves the
+        // buffer unpaired (alone in its frame, or the odd one out) is a leftover, and
+        // two leftovers make a bridge
+        let mut left: Vec<Pending> = Vec::new();
+        let mut k = 0;
+        while k < self.pending.len() {
+            let p = self.pending[k];
             let simultaneous = (obs.t - p.obs.t).abs() <= tol;
             let held_still = still && p.obs.t + 1e-9 >= moved_at;
-            simultaneous || held_still
-        });
+            if simultaneous || held_still {
+                k += 1;
+            } else {
+                left.push(self.pending.swap_remove(k));
+            }
+        }
+        if self.rule.policy == PairingPolicy::Disjoint {
+            left.sort_by(|a, b| a.obs.t.total_cmp(&b.obs.t));
+            for l in left {
+                self.leftover(l, out)?;
+            }
+        }
         match self.rule.policy {
             PairingPolicy::Disjoint => {
                 // the most recent admissible observation of another landmark
@@ -205,7 +320,7 @@ impl AcrmPairer {
                     out.push(acrm_observation(p.id, &p.obs, id, &obs)?);
                 } else {
                     self.pending.retain(|p| p.id != id);
-                    self.pending.push(Pending { id, obs });
+                    self.pending.push(Pending { id, obs, odo });
                 }
             }
             PairingPolicy::AllPairs => {
@@ -213,9 +328,31 @@ impl AcrmPairer {
                     out.push(acrm_observation(p.id, &p.obs, id, &obs)?);
                 }
                 self.pending.retain(|p| p.id != id);
-                self.pending.push(Pending { id, obs });
+                self.pending.push(Pending { id, obs, odo });
             }
         }
+        Ok(())
+    }
+
+    /// An observation left unpaired: bridged to the previous leftover if the rule
+    /// admits it, else it becomes the candidate for the next bridge.
+    fn leftover(&mut self, l: Pending, out: &mut Vec<AcrmObservation>) -> Result<(), GpfError> {
+        let Some(b) = l.odo else { return Ok(()) };
+        if let Some((c, a)) = self.candidate.and_then(|c| Some((c, c.odo?))) {
+            let ok = self.rule.bridge
+                && c.id != l.id
+                && c.obs.t >= self.bridge_end
+                && l.obs.t >= c.obs.t
+                && l.obs.t - c.obs.t <= self.rule.max_bridge_gap;
+            if ok {
+                self.candidate = None;
+                self.bridge_end = l.obs.t;
+                self.bridges += 1;
+                out.push(bridged_observation(c.id, &c.obs, &a, l.id, &l.obs, &b)?);
+                return Ok(());
+            }
+        }
+        self.candidate = Some(l);
         Ok(())
     }
 }

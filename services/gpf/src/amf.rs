@@ -23,6 +23,7 @@ use crate::absolute::AbsoluteLandmark;
 use crate::association::Candidate;
 use crate::error::GpfError;
 use crate::linalg::{chi2_gate_2dof, cov4, symmetrise};
+use crate::motion::OdometryNoise;
 use crate::observation::{wrap_angle, LandmarkId, VlmObservation};
 
 /// The vehicle state of the AMF.
@@ -55,6 +56,10 @@ pub struct AmfConfig {
     pub q_xy: f64,
     /// Heading random-walk density while moving [rad^2/s] (Pose model).
     pub q_psi: f64,
+    /// Odometry error growing with distance and turn ([`crate::motion`]); when set,
+    /// [`Amf::predict_odometry`] uses it instead of the random walks above.
+    #[serde(default)]
+    pub odometry: Option<OdometryNoise>,
 }
 
 impl Default for AmfConfig {
@@ -68,6 +73,7 @@ impl Default for AmfConfig {
             gate_probability: 0.99,
             q_xy: 0.01,
             q_psi: 0.001,
+            odometry: None,
         }
     }
 }
@@ -134,6 +140,9 @@ impl Amf {
         }
         if cfg.q_xy < 0.0 || cfg.q_psi < 0.0 {
             return Err(GpfError::Config("AMF process noise must be >= 0".into()));
+        }
+        if let Some(o) = &cfg.odometry {
+            o.validate()?;
         }
         let nv = match cfg.model {
             VehicleModel::Position => 2,
@@ -287,28 +296,44 @@ impl Amf {
         let mut F = DMatrix::identity(nv, nv);
         let mut Q = DMatrix::zeros(nv, nv);
         let d = v * dt;
+        let dpsi = w * dt;
         match self.cfg.model {
             VehicleModel::Position => {
                 let (s, c) = psi.sin_cos();
                 self.x[0] += d * c;
                 self.x[1] += d * s;
-                // along-track random walk plus the cross-track effect of heading noise
-                let nrm = Vector2::new(-s, c);
-                let q = Matrix2::identity() * (self.cfg.q_xy * dt)
-                    + nrm * nrm.transpose() * (d * d * var_psi);
+                let q = match &self.cfg.odometry {
+                    Some(o) => o.step_xy(d, psi, var_psi),
+                    None => {
+                        // along-track random walk plus the cross-track effect of heading noise
+                        let nrm = Vector2::new(-s, c);
+                        Matrix2::identity() * (self.cfg.q_xy * dt)
+                            + nrm * nrm.transpose() * (d * d * var_psi)
+                    }
+                };
                 Q.view_mut((0, 0), (2, 2)).copy_from(&q);
             }
             VehicleModel::Pose => {
+                // the unicycle f(x_v, u) (eq. 2.2 generalised, see crate::motion)
                 let th = self.x[2];
                 let (s, c) = th.sin_cos();
                 self.x[0] += d * c;
                 self.x[1] += d * s;
-                self.x[2] = wrap_angle(th + w * dt);
+                self.x[2] = wrap_angle(th + dpsi);
                 F[(0, 2)] = -d * s;
                 F[(1, 2)] = d * c;
-                Q[(0, 0)] = self.cfg.q_xy * dt;
-                Q[(1, 1)] = self.cfg.q_xy * dt;
-                Q[(2, 2)] = self.cfg.q_psi * dt;
+                match &self.cfg.odometry {
+                    Some(o) => {
+                        // Q = G Sigma_u G^T (eq. 2.11)
+                        Q.view_mut((0, 0), (2, 2)).copy_from(&o.step_xy(d, th, 0.0));
+                        Q[(2, 2)] = o.step_psi(d, dpsi);
+                    }
+                    None => {
+                        Q[(0, 0)] = self.cfg.q_xy * dt;
+                        Q[(1, 1)] = self.cfg.q_xy * dt;
+                        Q[(2, 2)] = self.cfg.q_psi * dt;
+                    }
+                }
             }
         }
         self.propagate(&F, &Q);

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::observation::LandmarkId;
+use crate::id::LandmarkId;
 
 /// Every failure the mapper can report. None of them is a panic.
 #[derive(Debug, thiserror::Error)]

@@ -38,7 +38,7 @@ use crate::absolute::VehicleFix;
 use crate::error::GpfError;
 use crate::mapper::{History, Mapper, Step};
 use crate::observation::VlmObservation;
-use crate::offline::{OfflineConfig, OfflineResult};
+use crate::vocabulary::{OfflineConfig, OfflineResult};
 
 /// How bus messages drive the mapper.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::acrm::{AcrmObservation, AcrmPairer, PairingRule};
+use crate::acrm::{AcrmObservation, AcrmPairer, OdoMark, PairingRule};
 use crate::constraints::{ExternalConstraint, LoopRule};
 use crate::error::GpfError;
 use crate::observation::{LandmarkId, VlmObservation};
@@ -60,6 +60,11 @@ impl Gpf {
     pub fn new(cfg: GpfConfig) -> Result<Self, GpfError> {
         if !(cfg.pairing.simultaneity >= 0.0 && cfg.pairing.simultaneity.is_finite()) {
             return Err(GpfError::Config("pairing.simultaneity must be >= 0".into()));
+        }
+        if !(cfg.pairing.max_bridge_gap >= 0.0 && cfg.pairing.max_bridge_gap.is_finite()) {
+            return Err(GpfError::Config(
+                "pairing.max_bridge_gap must be >= 0".into(),
+            ));
         }
         if !(cfg.rank_tol > 0.0 && cfg.rank_tol < 1.0) {
             return Err(GpfError::Config("rank_tol must be in (0, 1)".into()));
@@ -120,6 +125,25 @@ impl Gpf {
             ups.push(self.fuse(&z)?);
         }
         Ok(ups)
+    }
+
+    /// Adds a VLM observation of landmark `id` (with the vehicle's dead-reckoned mark,
+    /// if any) to the pairer and returns the ACRM observations it completes, without
+    /// fusing them: the owner gates them and calls [`Gpf::fuse`].
+    pub fn pair(
+        &mut self,
+        id: LandmarkId,
+        obs: &VlmObservation,
+        odo: Option<OdoMark>,
+    ) -> Result<Vec<AcrmObservation>, GpfError> {
+        let mut out = Vec::new();
+        self.pairer.push_with_odometry(id, *obs, odo, &mut out)?;
+        Ok(out)
+    }
+
+    /// Bridged ACRM observations formed so far.
+    pub fn bridges(&self) -> u64 {
+        self.pairer.bridges()
     }
 
     /// Fuses one ACRM observation directly.

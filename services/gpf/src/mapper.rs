@@ -14,13 +14,15 @@ use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
 use crate::absolute::{AbsoluteMap, Seed, Traversal, VehicleFix};
+use crate::acrm::{AcrmObservation, OdoMark};
 use crate::amf::{Amf, AmfConfig, AmfOutcome, VehicleModel};
 use crate::association::{range_bearing_candidate, Association, Associator, LabelPolicy};
 use crate::constraints::ConstraintCounts;
 use crate::error::GpfError;
+use crate::evaluate::run_metrics;
 use crate::gpf::Gpf;
 use crate::observation::{LandmarkId, VlmObservation};
-use crate::offline::{metrics, Event, OfflineConfig, OfflineResult, SeedPolicy, TrackPoint};
+use crate::vocabulary::{Event, OfflineConfig, OfflineResult, RunStats, SeedPolicy, TrackPoint};
 
 /// A covariance determinant at a time, for the determinant-evolution figures
 /// (thesis Figs. 6.31-6.33).
@@ -110,7 +112,14 @@ pub struct Mapper {
     seed: Option<Seed>,
     abs_map: Option<AbsoluteMap>,
     gpf_extra: HashMap<LandmarkId, (Vector2<f64>, Matrix2<f64>)>,
+    /// The GPF's best sighting of each landmark not yet in its absolute map.
+    gpf_sighted: HashMap<LandmarkId, (Vector2<f64>, Matrix2<f64>)>,
     track: GpfTrack,
+    /// Cumulative dead reckoning from the odometry, for bridged ACRM observations.
+    odo: OdoMark,
+    has_odometry: bool,
+    /// chi-square gate of the GPF's ACRM observations against its map.
+    acrm_gate: f64,
     scan: Vec<(LandmarkId, VlmObservation)>,
     scan_t: f64,
     record: bool,
@@ -146,6 +155,10 @@ impl Mapper {
         record: bool,
     ) -> Result<Self, GpfError> {
         let mut amf_cfg = cfg.amf;
+        if let Some(o) = cfg.odometry {
+            o.validate()?;
+            amf_cfg.odometry = Some(o);
+        }
         if let Some([x, y, psi]) = initial {
             amf_cfg.x0 = [x, y];
             amf_cfg.psi0 = psi;
@@ -178,6 +191,12 @@ impl Mapper {
                 p: p0,
                 cov: Matrix2::identity() * amf_cfg.sigma0_xy.powi(2),
             },
+            odo: OdoMark {
+                p: Vector2::zeros(),
+                C: Matrix2::zeros(),
+            },
+            has_odometry: false,
+            acrm_gate: crate::linalg::chi2_gate_2dof(cfg.gpf_gate_probability)?,
             cfg: cfg.clone(),
             amf_cfg,
             out: OfflineResult::default(),
@@ -189,6 +208,7 @@ impl Mapper {
             seed,
             abs_map: None,
             gpf_extra: HashMap::new(),
+            gpf_sighted: HashMap::new(),
             scan: Vec::new(),
             scan_t: f64::NAN,
             record,
@@ -216,7 +236,7 @@ impl Mapper {
     }
 
     /// Counters so far.
-    pub fn stats(&self) -> &crate::offline::RunStats {
+    pub fn stats(&self) -> &RunStats {
         &self.out.stats
     }
 
@@ -259,8 +279,20 @@ impl Mapper {
                 }
                 self.gpf.note_motion(t);
                 let (s, c) = psi.sin_cos();
-                self.track.p += Vector2::new(c, s) * (self.v * dt);
-                self.track.cov += Matrix2::identity() * (self.cfg.gpf_track_q * dt);
+                let d = Vector2::new(c, s) * (self.v * dt);
+                match self.cfg.odometry.filter(|_| self.has_odometry) {
+                    Some(n) => {
+                        let q = n.step_xy(self.v * dt, psi, sig * sig);
+                        self.odo.p += d;
+                        self.odo.C += q;
+                        self.track.p += d;
+                        self.track.cov += q;
+                    }
+                    None => {
+                        self.track.p += d;
+                        self.track.cov += Matrix2::identity() * (self.cfg.gpf_track_q * dt);
+                    }
+                }
             }
         }
         if self.t_now.is_none_or(|t0| t > t0) {
@@ -305,6 +337,7 @@ impl Mapper {
                 }
                 self.v = v;
                 self.w = w;
+                self.has_odometry = true;
             }
             Event::Moving { moving, .. } => self.moving_flag = moving,
             Event::Truth { x, y, .. } => self.truth_track.push((t, Vector2::new(x, y))),
@@ -469,6 +502,10 @@ impl Mapper {
             }
         };
         let Some(gid) = gid else { return Ok(step) };
+        if !self.vlm_admissible(gid, &obs)? {
+            self.out.stats.gpf_rejected += 1;
+            return Ok(step);
+        }
         if let (true, Some(l)) = (ignored, label) {
             *self.votes_gpf.entry(gid).or_default().entry(l).or_default() += 1;
         }
@@ -481,8 +518,17 @@ impl Mapper {
                 P: world.1,
             });
         }
-        let ups = self.gpf.observe(gid, &obs)?;
+        let odo = (self.has_odometry && self.cfg.odometry.is_some()).then_some(self.odo);
+        let mut ups = Vec::new();
+        for z in self.gpf.pair(gid, &obs, odo)? {
+            if self.acrm_admissible(&z)? {
+                ups.push(self.gpf.fuse(&z)?);
+            } else {
+                self.out.stats.acrm_rejected += 1;
+            }
+        }
         self.out.stats.acrm_obs += ups.len();
+        self.out.stats.acrm_bridged = self.gpf.bridges() as usize;
         if self.record {
             for u in &ups {
                 let s = &self.gpf.rmf().states()[u.state];
@@ -501,6 +547,60 @@ impl Mapper {
             step.projected = true;
         }
         Ok(step)
+    }
+
+    /// The gate of a VLM observation of a landmark the GPF's absolute map holds: its
+    /// NIS (eq. 2.30 linearised, [`range_bearing_candidate`]) from the GPF's own vehicle
+    /// estimate, dead-reckoned since its last fix, as the AMF gates its observations.
+    fn vlm_admissible(&mut self, id: LandmarkId, obs: &VlmObservation) -> Result<bool, GpfError> {
+        let veh = (self.track.p, self.track.cov);
+        if let Some(lm) = self.abs_map.as_ref().and_then(|m| m.get(id)) {
+            return match range_bearing_candidate(id, veh, lm, obs) {
+                Some(c) => Ok(crate::linalg::nis(&c.nu, &c.s)? <= self.acrm_gate),
+                None => Ok(true),
+            };
+        }
+        // not placed yet: against its best earlier sighting from the same vehicle
+        // estimate (keeps a misread label from founding a relative state metres off)
+        let (p, c) = self.world_point(obs);
+        let ok = match self.gpf_sighted.get(&id) {
+            Some((q, qc)) => crate::linalg::nis(&(p - q), &(c + qc))? <= self.acrm_gate,
+            None => true,
+        };
+        if ok
+            && self
+                .gpf_sighted
+                .get(&id)
+                .is_none_or(|(_, qc)| c.trace() < qc.trace())
+        {
+            self.gpf_sighted.insert(id, (p, c));
+        }
+        Ok(ok)
+    }
+
+    /// The gate of an ACRM observation (thesis 2.7 applied to `z_r(i,j)`): its NIS
+    /// against `p_j - p_i` predicted from the GPF's absolute map (with the joint
+    /// covariance), or from the relative state `p_r(i,j)` when the absolute map does
+    /// not hold both. With neither it is admitted. This catches a misread label, which
+    /// the RMF would otherwise fuse as a relative state metres off.
+    #[allow(non_snake_case)]
+    fn acrm_admissible(&self, z: &AcrmObservation) -> Result<bool, GpfError> {
+        let from_map = self.abs_map.as_ref().and_then(|m| {
+            let a = m.landmarks.iter().position(|l| l.id == z.i)?;
+            let b = m.landmarks.iter().position(|l| l.id == z.j)?;
+            let (la, lb) = (&m.landmarks[a], &m.landmarks[b]);
+            let blk = |r: usize, c: usize| m.joint.fixed_view::<2, 2>(2 * r, 2 * c).into_owned();
+            let P = blk(a, a) + blk(b, b) - blk(a, b) - blk(b, a);
+            Some((Vector2::new(lb.x - la.x, lb.y - la.y), P))
+        });
+        let prior = from_map.or_else(|| {
+            let s = self.gpf.rmf().state(z.i, z.j)?;
+            let sign = if s.i == z.i { 1.0 } else { -1.0 };
+            Some((s.p_r * sign, s.P_r))
+        });
+        let Some((p, P)) = prior else { return Ok(true) };
+        let S = crate::linalg::sym2(&(P + z.R_r));
+        Ok(crate::linalg::nis(&(z.z_r - p), &S)? <= self.acrm_gate)
     }
 
     /// The observed point in world coordinates from the GPF's vehicle estimate.
@@ -604,11 +704,12 @@ impl Mapper {
             }
         }
         out.gpf.projections = self.gpf.projections();
+        out.gpf.components = self.gpf.rmf().network().component_count();
         out.gpf.seed = self.seed();
         out.amf.landmarks = self.amf.landmarks();
         if !self.truth_lm.is_empty() {
             if self.votes_amf.is_empty() && self.votes_gpf.is_empty() {
-                out.metrics = Some(metrics(&out, &self.truth_lm, &self.truth_track));
+                out.metrics = Some(run_metrics(&out, &self.truth_lm, &self.truth_track));
             } else {
                 // labels were ignored by the filters: name each associated landmark by
                 // the labels of the observations associated with it, for the metrics only
@@ -628,7 +729,7 @@ impl Mapper {
                     r.i = mg.get(&r.i).copied().unwrap_or(LandmarkId::MAX);
                     r.j = mg.get(&r.j).copied().unwrap_or(LandmarkId::MAX);
                 }
-                out.metrics = Some(metrics(&named, &self.truth_lm, &self.truth_track));
+                out.metrics = Some(run_metrics(&named, &self.truth_lm, &self.truth_track));
             }
         }
         Ok((out, self.history))

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::GpfError;
 use crate::observation::{wrap_angle, LandmarkId};
-use crate::offline::Event;
+use crate::vocabulary::Event;
 
 /// One camera measurement, barcode already mapped to the subject (landmark) id.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

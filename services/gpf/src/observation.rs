@@ -5,8 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::GpfError;
 
-/// A landmark identifier (a label from the sensor, or one assigned by association).
-pub type LandmarkId = u32;
+pub use crate::id::LandmarkId;
 
 /// One range-bearing observation of a point landmark.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,62 @@
+//! Settings chosen from what the input carries, so that `oberon map run --input FILE`
+//! with no flags works on real data (issue 15): with odometry the AMF runs the pose
+//! model `[x, y, psi]` driven by the unicycle and the GPF bridges pairings through
+//! dead reckoning, both with the odometry error model of [`crate::motion`]; without
+//! it, today's move-then-stop random walk stays. With truth in the input, both filters
+//! start at the first truth pose (as the textbook baseline does), so that the maps'
+//! frame is the truth's and the NEES means something; truth is used for nothing else.
+//!
+//! The values were chosen on the MRCLAM dataset 6 robots by leave-one-out (README).
+
+use crate::amf::VehicleModel;
+use crate::motion::OdometryNoise;
+use crate::vocabulary::{Event, OfflineConfig};
+
+/// What the input carries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InputKinds {
+    /// Odometry events.
+    pub odometry: bool,
+    /// Heading events.
+    pub heading: bool,
+    /// Truth poses.
+    pub truth: bool,
+}
+
+impl InputKinds {
+    /// Scans `events`.
+    pub fn of(events: &[Event]) -> Self {
+        let mut k = Self::default();
+        for e in events {
+            match e {
+                Event::Odometry { .. } => k.odometry = true,
+                Event::Heading { .. } => k.heading = true,
+                Event::Truth { .. } => k.truth = true,
+                _ => {}
+            }
+        }
+        k
+    }
+}
+
+/// The default configuration for an input carrying `kinds`, with `noise` as the
+/// odometry error model.
+pub fn config_with(kinds: InputKinds, noise: OdometryNoise) -> OfflineConfig {
+    let mut cfg = OfflineConfig::default();
+    if kinds.odometry {
+        cfg.amf.model = VehicleModel::Pose;
+        cfg.odometry = Some(noise);
+        cfg.amf.gate_probability = 0.999;
+    }
+    if kinds.truth {
+        cfg.initial_from_truth = true;
+        cfg.amf.sigma0_xy = 0.01;
+        cfg.amf.sigma0_psi = 0.01;
+    }
+    cfg
+}
+
+/// The default configuration for `events`.
+pub fn config_for(events: &[Event]) -> OfflineConfig {
+    config_with(InputKinds::of(events), OdometryNoise::default())
+}
