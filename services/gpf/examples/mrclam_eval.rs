@@ -48,6 +48,7 @@ fn main() {
             o.k_lat = env("KL", o.k_lat);
             o.k_turn = env("KT", o.k_turn);
             o.k_drift = env("KR", o.k_drift);
+            o.k_xy_turn = env("KX", o.k_xy_turn);
         }
         cfg.gpf.pairing.max_bridge_gap = env("GAP", cfg.gpf.pairing.max_bridge_gap);
         cfg.gpf_gate_probability = env("GG", cfg.gpf_gate_probability);
@@ -65,6 +66,31 @@ fn main() {
             eb.rmse_aligned.unwrap_or(f64::NAN), eb.nees_mean.unwrap_or(f64::NAN),
             f(m.gpf.rmse_aligned), m.gpf.landmarks, f(m.gpf.max_aligned), f(m.gpf.nees_mean), o.gpf.components, o.stats.acrm_bridged, o.stats.acrm_rejected, o.stats.gpf_rejected,
             f(m.amf.rmse_aligned), m.amf.landmarks, f(m.amf.max_aligned), f(m.amf.nees_mean));
+        if std::env::var("V3").is_ok() {
+            for (name, lms) in [("gpf", &o.gpf.landmarks), ("amf", &o.amf.landmarks)] {
+                let pairs: Vec<_> = lms
+                    .iter()
+                    .filter_map(|l| Some((Vector2::new(l.x, l.y), *truth.get(&l.id)?)))
+                    .collect();
+                let tf = oberon_gpf::metrics::fit_rigid(&pairs).unwrap();
+                let e: Vec<String> = lms
+                    .iter()
+                    .map(|l| {
+                        format!(
+                            "{}:{:.2}",
+                            l.id,
+                            (tf.apply(Vector2::new(l.x, l.y)) - truth[&l.id]).norm()
+                        )
+                    })
+                    .collect();
+                let n = pairs.len() as f64;
+                let ce = pairs.iter().map(|p| p.0).sum::<Vector2<f64>>() / n;
+                let ct = pairs.iter().map(|p| p.1).sum::<Vector2<f64>>() / n;
+                let sc = pairs.iter().map(|p| (p.0 - ce).norm()).sum::<f64>()
+                    / pairs.iter().map(|p| (p.1 - ct).norm()).sum::<f64>();
+                println!("   {name} scale {sc:.4} {}", e.join(" "));
+            }
+        }
         if std::env::var("V2").is_ok() {
             let mut v: Vec<(f64, f64, u32, u32, [f64; 4])> = o
                 .gpf
@@ -82,7 +108,7 @@ fn main() {
                 })
                 .collect();
             v.sort_by(|a, b| b.0.total_cmp(&a.0));
-            for x in v.iter().take(8) {
+            for x in v.iter().filter(|x| (x.2 <= 13) != (x.3 <= 13)).take(8) {
                 println!("   {:.3} {:.3} {}-{} {:?}", x.0, x.1, x.2, x.3, x.4);
             }
         }

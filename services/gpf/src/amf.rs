@@ -303,7 +303,7 @@ impl Amf {
                 self.x[0] += d * c;
                 self.x[1] += d * s;
                 let q = match &self.cfg.odometry {
-                    Some(o) => o.step_xy(d, psi, var_psi),
+                    Some(o) => o.step_xy(d, dpsi, psi, var_psi),
                     None => {
                         // along-track random walk plus the cross-track effect of heading noise
                         let nrm = Vector2::new(-s, c);
@@ -325,7 +325,8 @@ impl Amf {
                 match &self.cfg.odometry {
                     Some(o) => {
                         // Q = G Sigma_u G^T (eq. 2.11)
-                        Q.view_mut((0, 0), (2, 2)).copy_from(&o.step_xy(d, th, 0.0));
+                        Q.view_mut((0, 0), (2, 2))
+                            .copy_from(&o.step_xy(d, dpsi, th, 0.0));
                         Q[(2, 2)] = o.step_psi(d, dpsi);
                     }
                     None => {

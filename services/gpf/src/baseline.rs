@@ -22,6 +22,7 @@ use crate::absolute::AbsoluteLandmark;
 use crate::error::GpfError;
 use crate::id::LandmarkId;
 use crate::linalg::cov4;
+use crate::metrics::{map_errors, MapErrors};
 use crate::observation::wrap_angle;
 use crate::vocabulary::Event;
 
@@ -276,4 +277,24 @@ pub fn run_baseline(events: &[Event]) -> Result<BaselineResult, GpfError> {
         })
         .collect();
     Ok(out)
+}
+
+/// Runs the baseline over `events` and scores its map against the landmark truth the
+/// events carry (an error if they carry none).
+pub fn run_and_score(events: &[Event]) -> Result<(BaselineResult, MapErrors), GpfError> {
+    let truth: HashMap<LandmarkId, Vector2<f64>> = events
+        .iter()
+        .filter_map(|e| match *e {
+            Event::LandmarkTruth { id, x, y } => Some((id, Vector2::new(x, y))),
+            _ => None,
+        })
+        .collect();
+    if truth.is_empty() {
+        return Err(GpfError::Config(
+            "baseline ekf: the input has no landmark truth".into(),
+        ));
+    }
+    let r = run_baseline(events)?;
+    let e = map_errors(&r.landmarks, &truth);
+    Ok((r, e))
 }

@@ -12,6 +12,9 @@ use crate::amf::VehicleModel;
 use crate::motion::OdometryNoise;
 use crate::vocabulary::{Event, OfflineConfig};
 
+/// The longest bridge [s] with odometry (leave-one-out choice, README).
+pub const BRIDGE_GAP: f64 = 40.0;
+
 /// What the input carries.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct InputKinds {
@@ -47,6 +50,7 @@ pub fn config_with(kinds: InputKinds, noise: OdometryNoise) -> OfflineConfig {
         cfg.amf.model = VehicleModel::Pose;
         cfg.odometry = Some(noise);
         cfg.amf.gate_probability = 0.999;
+        cfg.gpf.pairing.max_bridge_gap = BRIDGE_GAP;
     }
     if kinds.truth {
         cfg.initial_from_truth = true;

@@ -282,7 +282,7 @@ impl Mapper {
                 let d = Vector2::new(c, s) * (self.v * dt);
                 match self.cfg.odometry.filter(|_| self.has_odometry) {
                     Some(n) => {
-                        let q = n.step_xy(self.v * dt, psi, sig * sig);
+                        let q = n.step_xy(self.v * dt, self.w * dt, psi, sig * sig);
                         self.odo.p += d;
                         self.odo.C += q;
                         self.track.p += d;

@@ -7,7 +7,8 @@
 //! `u = (d, dpsi) = (v dt, w dt)`, `F_v = df/dx_v` in eq. 2.10-2.11, and
 //! `Q(k) = G Sigma_u G^T` in eq. 2.11 with `G = df/du` and
 //! `Sigma_u = diag(k_d |d|, k_turn |dpsi| + k_drift |d|)`, plus a cross-track
-//! `k_lat |d|` for wheel slip.
+//! `k_lat |d|` for wheel slip and `k_xy_turn |dpsi|` for a reference point off the
+//! turning axis.
 
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -25,16 +26,21 @@ pub struct OdometryNoise {
     pub k_turn: f64,
     /// Heading variance per metre travelled [rad^2/m].
     pub k_drift: f64,
+    /// Position variance per radian turned, each axis [m^2/rad]: the vehicle's
+    /// reference point (and its sensor) is not on the axis it turns about.
+    #[serde(default)]
+    pub k_xy_turn: f64,
 }
 
 impl Default for OdometryNoise {
     /// The values chosen on the MRCLAM dev set (leave-one-out, see the README).
     fn default() -> Self {
         Self {
-            k_d: 1e-3,
-            k_lat: 1e-4,
+            k_d: 1e-4,
+            k_lat: 1e-5,
             k_turn: 1e-3,
             k_drift: 1e-3,
+            k_xy_turn: 1e-2,
         }
     }
 }
@@ -42,7 +48,13 @@ impl Default for OdometryNoise {
 impl OdometryNoise {
     /// Checks that every variance is finite and >= 0.
     pub fn validate(&self) -> Result<(), GpfError> {
-        let all = [self.k_d, self.k_lat, self.k_turn, self.k_drift];
+        let all = [
+            self.k_d,
+            self.k_lat,
+            self.k_turn,
+            self.k_drift,
+            self.k_xy_turn,
+        ];
         if all.iter().all(|v| v.is_finite() && *v >= 0.0) {
             Ok(())
         } else {
@@ -53,14 +65,16 @@ impl OdometryNoise {
     }
 
     /// Covariance of the displacement `d [cos psi, sin psi]` of one step along the
-    /// heading `psi`: along-track `k_d |d|`, cross-track `k_lat |d|` plus the effect of
-    /// the heading's own variance `var_psi`, `d^2 var_psi`.
-    pub fn step_xy(&self, d: f64, psi: f64, var_psi: f64) -> Matrix2<f64> {
+    /// heading `psi` turning `dpsi`: along-track `k_d |d|`, cross-track `k_lat |d|`
+    /// plus the effect of the heading's own variance `var_psi`, `d^2 var_psi`, and
+    /// `k_xy_turn |dpsi|` on each axis.
+    pub fn step_xy(&self, d: f64, dpsi: f64, psi: f64, var_psi: f64) -> Matrix2<f64> {
         let (s, c) = psi.sin_cos();
         let u = Vector2::new(c, s);
         let n = Vector2::new(-s, c);
         u * u.transpose() * (self.k_d * d.abs())
             + n * n.transpose() * (self.k_lat * d.abs() + d * d * var_psi)
+            + Matrix2::identity() * (self.k_xy_turn * dpsi.abs())
     }
 
     /// Heading variance of one step of length `d` turning `dpsi`.

@@ -3,6 +3,7 @@
 //! plots) both maps; `import-mrclam` turns the UTIAS MRCLAM dataset into that stream;
 //! `plot` is `run` with figures only.
 
+pub mod baseline;
 pub mod import;
 pub mod input;
 pub mod log_input;

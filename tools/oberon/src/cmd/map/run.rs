@@ -6,11 +6,20 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use oberon_gpf::mapper::History;
+use oberon_gpf::motion::OdometryNoise;
 use oberon_gpf::offline::{run_offline_with_history, OfflineConfig, OfflineResult, SeedPolicy};
 use oberon_gpf::{ConstraintCounts, Event, LoopRule, SchedulePolicy};
+
+use super::baseline::Baseline;
 use serde_json::{json, Value};
 
 use crate::cmd::gpf::Labels;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BaselineKind {
+    /// Textbook EKF-SLAM (unicycle odometry, known labels, 99.9 % gate, Joseph form).
+    Ekf,
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Rule {
@@ -52,6 +61,15 @@ pub struct FilterArgs {
     /// NIS gate probability (AMF and association).
     #[arg(long)]
     pub gate: Option<f64>,
+    /// Odometry error model K_D,K_LAT,K_TURN,K_DRIFT,K_XY_TURN (m^2/m, m^2/m,
+    /// rad^2/rad, rad^2/m, m^2/rad) for the AMF's prediction and the GPF's dead
+    /// reckoning (default: chosen from the input).
+    #[arg(long, value_parser = parse_noise)]
+    pub odometry_noise: Option<OdometryNoise>,
+    /// Longest time between the two observations of a GPF pairing bridged by odometry
+    /// [s]; 0 turns bridging off.
+    #[arg(long)]
+    pub bridge_gap: Option<f64>,
     /// Seed landmark of the GPF's absolute map as ID,X,Y,VAR (default: first seen).
     #[arg(long, value_parser = parse_seed)]
     pub seed: Option<SeedPolicy>,
@@ -78,10 +96,30 @@ fn parse_seed(s: &str) -> Result<SeedPolicy, String> {
     })
 }
 
+fn parse_noise(s: &str) -> Result<OdometryNoise, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x}: {e}")))
+        .collect::<Result<_, _>>()?;
+    let [k_d, k_lat, k_turn, k_drift, k_xy_turn] = v[..] else {
+        return Err("expected K_D,K_LAT,K_TURN,K_DRIFT,K_XY_TURN".into());
+    };
+    let n = OdometryNoise {
+        k_d,
+        k_lat,
+        k_turn,
+        k_drift,
+        k_xy_turn,
+    };
+    n.validate().map_err(|e| e.to_string())?;
+    Ok(n)
+}
+
 impl FilterArgs {
-    /// The settings for a JSONL input: the defaults, then the flags.
-    pub fn config(&self) -> anyhow::Result<OfflineConfig> {
-        self.apply(OfflineConfig::default())
+    /// The settings for a JSONL input: the defaults chosen from what `events` carry
+    /// ([`oberon_gpf::defaults`]), then the flags.
+    pub fn config(&self, events: &[Event]) -> anyhow::Result<OfflineConfig> {
+        self.apply(oberon_gpf::defaults::config_for(events))
     }
 
     /// `base` (or the `--config` file instead), then the flags.
@@ -136,6 +174,14 @@ impl FilterArgs {
         if let Some(s) = self.seed {
             cfg.seed = s;
         }
+        if let Some(n) = self.odometry_noise {
+            cfg.odometry = Some(n);
+        }
+        if let Some(g) = self.bridge_gap {
+            anyhow::ensure!(g >= 0.0 && g.is_finite(), "map: --bridge-gap must be >= 0");
+            cfg.gpf.pairing.max_bridge_gap = g;
+            cfg.gpf.pairing.bridge = g > 0.0;
+        }
         Ok(cfg)
     }
 }
@@ -151,9 +197,15 @@ pub struct RunArgs {
     /// Write SVG figures into this directory.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Print the configuration in use as JSON (a starting point for --config) and exit.
+    /// Print the configuration in use as JSON (a starting point for --config) and exit;
+    /// with --input, the one chosen for that input.
     #[arg(long)]
     pub print_config: bool,
+    /// Also run a reference filter on the same events and report the ratios to it:
+    /// `ekf` is the textbook EKF-SLAM of `oberon_gpf::baseline` (labelled input with
+    /// odometry and truth).
+    #[arg(long, value_enum)]
+    pub baseline: Option<BaselineKind>,
     #[command(flatten)]
     pub filter: FilterArgs,
 }
@@ -191,8 +243,8 @@ pub fn execute(input: &std::path::Path, filter: &FilterArgs) -> anyhow::Result<E
             log: Some((r.config.time_scale, r.mission)),
         });
     }
-    let cfg = filter.config()?;
     let events = super::input::read_events(input)?;
+    let cfg = filter.config(&events)?;
     let (result, history) = run_offline_with_history(&events, &cfg, true)
         .with_context(|| format!("map run: {}", input.display()))?;
     Ok(Executed {
@@ -206,7 +258,11 @@ pub fn execute(input: &std::path::Path, filter: &FilterArgs) -> anyhow::Result<E
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if args.print_config {
-        let cfg = args.filter.config()?;
+        let events = match &args.input {
+            Some(p) if !super::input::is_mcap(p)? => super::input::read_events(p)?,
+            _ => Vec::new(),
+        };
+        let cfg = args.filter.config(&events)?;
         println!("{}", serde_json::to_string_pretty(&cfg)?);
         return Ok(());
     }
@@ -215,18 +271,30 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         .as_ref()
         .context("map run: --input FILE is required")?;
     let x = execute(input, &args.filter)?;
+    let baseline = match args.baseline {
+        Some(BaselineKind::Ekf) => Some(
+            Baseline::run(&x.events).with_context(|| format!("map run: {}", input.display()))?,
+        ),
+        None => None,
+    };
     let figures = match &args.plot {
         Some(dir) => super::plot::write_all(dir, &x.events, &x.result, &x.history)?,
         None => Vec::new(),
     };
     if args.json {
         let mut doc = document(input, &x.config, &x.events, &x.result, &x.history)?;
+        if let Some(b) = &baseline {
+            doc["baseline"] = b.json(&x.result);
+        }
         if let Some((scale, mission)) = &x.log {
             doc["log"] = json!({ "time_scale": scale, "mission": mission });
         }
         println!("{}", serde_json::to_string(&doc)?);
     } else {
         print!("{}", text(input, &x.result, &x.history));
+        if let Some(b) = &baseline {
+            print!("{}", b.text(&x.result));
+        }
         for f in &figures {
             println!("wrote {}", f.display());
         }
@@ -281,6 +349,7 @@ pub fn document(
             "projections": res.gpf.projections,
             "seed": res.gpf.seed,
             "unreachable": res.gpf.unreachable,
+            "components": res.gpf.components,
             "track": res.gpf.track,
         },
         "amf": {
@@ -327,6 +396,13 @@ pub fn text(input: &std::path::Path, res: &OfflineResult, hist: &History) -> Str
             .seed
             .map_or_else(|| "-".to_string(), |s| s.to_string())
     );
+    if res.gpf.components > 1 {
+        let _ = writeln!(
+            o,
+            "GPF: the map network has {} components; only the seed's is placed",
+            res.gpf.components
+        );
+    }
     if !res.gpf.unreachable.is_empty() {
         let mut u = res.gpf.unreachable.clone();
         u.sort_unstable();
