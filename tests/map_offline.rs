@@ -12,7 +12,7 @@ use std::time::Duration;
 use common::OBERON;
 use serde_json::Value;
 
-const MRCLAM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/mrclam6");
+const MRCLAM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mrclam6");
 
 fn oberon(args: &[&str]) -> std::process::Output {
     Command::new(OBERON)
@@ -552,6 +552,7 @@ async fn map_run_reads_a_log_written_by_the_logger() {
                 heading: 0.3,
                 sigma_heading: 0.01,
                 label: Some(id),
+                stamp: 0,
             };
             sonar
                 .publish(&LANDMARK_OBS, &o)
@@ -735,6 +736,10 @@ fn unlabelled_mrclam_maps_one_landmark_per_cluster() {
             "ignore",
             "--gpf-track-q",
             "0.0005",
+            // the model this test was written for: position + random walk; with the
+            // odometry defaults the AMF's unlabelled clusters drift further (issue 15)
+            "--odometry-noise",
+            "none",
         ],
     );
     println!("unlabelled MRCLAM metrics: {:#}", doc["metrics"]);

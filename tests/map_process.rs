@@ -33,6 +33,7 @@ fn obs(k: usize, label: bool) -> LandmarkObs {
         heading: PSI,
         sigma_heading: 0.01,
         label: label.then_some(id),
+        stamp: 0,
     }
 }
 

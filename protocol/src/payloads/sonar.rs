@@ -30,4 +30,9 @@ pub struct LandmarkObs {
     pub sigma_heading: f64,
     /// Known identity, when the source has one (a sim or a labelled dataset).
     pub label: Option<u32>,
+    /// When the landmark was seen [ns since the UNIX epoch] (the sonar's mid-valley
+    /// time), which can be earlier than the header stamp (the publish time); 0 when
+    /// the source does not know, and then the header stamp stands for it.
+    #[serde(default)]
+    pub stamp: u64,
 }

@@ -40,6 +40,14 @@ pub struct AssociationConfig {
     pub confirm_after: u32,
     /// First id given to confirmed landmarks.
     pub first_id: LandmarkId,
+    /// Most tentative landmarks kept; the oldest is dropped for a new one, so that an
+    /// input of endless unmatched observations costs O(max_tentative) per observation.
+    #[serde(default = "default_max_tentative")]
+    pub max_tentative: usize,
+}
+
+fn default_max_tentative() -> usize {
+    1000
 }
 
 impl Default for AssociationConfig {
@@ -49,6 +57,7 @@ impl Default for AssociationConfig {
             gate_probability: 0.99,
             confirm_after: 3,
             first_id: 1000,
+            max_tentative: default_max_tentative(),
         }
     }
 }
@@ -173,6 +182,9 @@ impl Associator {
         }
         match hits.len() {
             0 => {
+                if self.tentative.len() >= self.cfg.max_tentative.max(1) {
+                    self.tentative.remove(0);
+                }
                 self.tentative.push(Tentative { p, P, sightings: 1 });
                 self.confirm_or_count(self.tentative.len() - 1)
             }

@@ -1,8 +1,10 @@
 //! Settings chosen from what the input carries, so that `oberon map run --input FILE`
-//! with no flags works on real data (issue 15): with odometry the AMF runs the pose
-//! model `[x, y, psi]` driven by the unicycle and the GPF bridges pairings through
-//! dead reckoning, both with the odometry error model of [`crate::motion`]; without
-//! it, today's move-then-stop random walk stays. With truth in the input, both filters
+//! with no flags works on real data (issue 15): with odometry that carries a yaw
+//! rate the AMF runs the pose model `[x, y, psi]` driven by the unicycle (heading
+//! events update psi); with speed-only odometry it keeps the position model with the
+//! heading as an input; either way the noise grows with distance and turn
+//! ([`crate::motion`]) and the GPF bridges pairings through dead reckoning. Without
+//! odometry, today's move-then-stop random walk stays. With truth in the input, both filters
 //! start at the first truth pose (as the textbook baseline does), so that the maps'
 //! frame is the truth's and the NEES means something; truth is used for nothing else.
 //!
@@ -20,6 +22,9 @@ pub const BRIDGE_GAP: f64 = 40.0;
 pub struct InputKinds {
     /// Odometry events.
     pub odometry: bool,
+    /// Odometry with a non-zero yaw rate somewhere (speed-only odometry turns with the
+    /// heading input instead).
+    pub yaw_rate: bool,
     /// Heading events.
     pub heading: bool,
     /// Truth poses.
@@ -32,7 +37,10 @@ impl InputKinds {
         let mut k = Self::default();
         for e in events {
             match e {
-                Event::Odometry { .. } => k.odometry = true,
+                Event::Odometry { w, .. } => {
+                    k.odometry = true;
+                    k.yaw_rate |= *w != 0.0;
+                }
                 Event::Heading { .. } => k.heading = true,
                 Event::Truth { .. } => k.truth = true,
                 _ => {}
@@ -47,7 +55,9 @@ impl InputKinds {
 pub fn config_with(kinds: InputKinds, noise: OdometryNoise) -> OfflineConfig {
     let mut cfg = OfflineConfig::default();
     if kinds.odometry {
-        cfg.amf.model = VehicleModel::Pose;
+        if kinds.yaw_rate {
+            cfg.amf.model = VehicleModel::Pose;
+        }
         cfg.odometry = Some(noise);
         cfg.amf.gate_probability = 0.999;
         cfg.gpf.pairing.max_bridge_gap = BRIDGE_GAP;

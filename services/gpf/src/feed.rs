@@ -213,10 +213,18 @@ impl Feed {
         }
     }
 
-    /// A LANDMARK_OBS at mission time `t`.
-    pub fn landmark(&mut self, t: f64, o: &LandmarkObs, out: &mut Vec<Output>) {
+    /// A LANDMARK_OBS received at mission time `t_recv` (its header stamp). The
+    /// observation is timed by its own `stamp` when it carries one (the sonar's
+    /// mid-valley time), else by the header stamp; a stamp after the header's is
+    /// impossible and replaced by it, so that time never runs ahead of the bus.
+    pub fn landmark(&mut self, t_recv: f64, o: &LandmarkObs, out: &mut Vec<Output>) {
         self.observations += 1;
-        self.settle(t, out);
+        let t = if o.stamp > 0 {
+            self.time(o.stamp).min(t_recv)
+        } else {
+            t_recv
+        };
+        self.settle(t_recv, out);
         // Two observations referenced to the same HEADING sample share its error (the
         // ACRM covariance adds the cross term); otherwise the heading is its own sample.
         let heading_stamp = match self.last_heading {

@@ -8,7 +8,7 @@
 //! sources with no odometry. While the vehicle moves the AMF predicts with process
 //! noise and the ACRM pairer stops pairing across the move (4.3.8).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -112,6 +112,8 @@ pub struct Mapper {
     seed: Option<Seed>,
     abs_map: Option<AbsoluteMap>,
     gpf_extra: HashMap<LandmarkId, (Vector2<f64>, Matrix2<f64>)>,
+    /// Landmarks the GPF has taken observations of (at most `max_landmarks`).
+    gpf_ids: HashSet<LandmarkId>,
     /// The GPF's best sighting of each landmark not yet in its absolute map.
     gpf_sighted: HashMap<LandmarkId, (Vector2<f64>, Matrix2<f64>)>,
     track: GpfTrack,
@@ -209,6 +211,7 @@ impl Mapper {
             abs_map: None,
             gpf_extra: HashMap::new(),
             gpf_sighted: HashMap::new(),
+            gpf_ids: HashSet::new(),
             scan: Vec::new(),
             scan_t: f64::NAN,
             record,
@@ -420,6 +423,12 @@ impl Mapper {
             self.amf.world_point(&obs),
         )?;
         let amf_id = match a {
+            Association::Labelled(id) | Association::Confirmed { id, .. }
+                if !self.amf.has(id) && self.amf.landmark_ids().len() >= self.cfg.max_landmarks =>
+            {
+                self.out.stats.capped += 1;
+                None
+            }
             Association::Labelled(id)
             | Association::Matched { id, .. }
             | Association::Confirmed { id, .. } => Some(id),
@@ -502,6 +511,13 @@ impl Mapper {
             }
         };
         let Some(gid) = gid else { return Ok(step) };
+        if !self.gpf_ids.contains(&gid) {
+            if self.gpf_ids.len() >= self.cfg.max_landmarks {
+                self.out.stats.capped += 1;
+                return Ok(step);
+            }
+            self.gpf_ids.insert(gid);
+        }
         if !self.vlm_admissible(gid, &obs)? {
             self.out.stats.gpf_rejected += 1;
             return Ok(step);

@@ -152,10 +152,22 @@ pub struct OfflineConfig {
     /// reckoning (vehicle estimate and bridged pairings) when the input has odometry.
     #[serde(default)]
     pub odometry: Option<OdometryNoise>,
+    /// Most landmarks each filter maps: an observation of a new landmark beyond it is
+    /// counted (`RunStats::capped`) and skipped. This bounds memory and time per
+    /// observation whatever the input (the AMF's covariance is dense, O(N^2)).
+    #[serde(default = "default_max_landmarks")]
+    pub max_landmarks: usize,
     /// Gate probability of the GPF's ACRM observations against its own map.
     #[serde(default = "default_acrm_gate")]
     pub gpf_gate_probability: f64,
 }
+
+fn default_max_landmarks() -> usize {
+    DEFAULT_MAX_LANDMARKS
+}
+
+/// The default of [`OfflineConfig::max_landmarks`].
+pub const DEFAULT_MAX_LANDMARKS: usize = 300;
 
 fn default_acrm_gate() -> f64 {
     0.999
@@ -175,6 +187,7 @@ impl Default for OfflineConfig {
             gpf_track_q: 0.05,
             odometry: None,
             gpf_gate_probability: default_acrm_gate(),
+            max_landmarks: DEFAULT_MAX_LANDMARKS,
         }
     }
 }
@@ -253,6 +266,10 @@ pub struct RunStats {
     /// VLM observations rejected by the GPF's gate against its own map.
     #[serde(default)]
     pub gpf_rejected: usize,
+    /// Observations of new landmarks skipped because a filter's map was full
+    /// (`max_landmarks`; both filters).
+    #[serde(default)]
+    pub capped: usize,
 }
 
 /// Metrics against truth.

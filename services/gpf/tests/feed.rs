@@ -26,6 +26,7 @@ fn obs(k: usize, at: (f64, f64), psi: f64) -> LandmarkObs {
         heading: psi,
         sigma_heading: 0.01,
         label: Some(id),
+        stamp: 0,
     }
 }
 

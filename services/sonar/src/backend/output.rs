@@ -159,6 +159,7 @@ impl PingOutput {
                 heading: obs.heading,
                 sigma_heading: obs.sigma_heading,
                 label: label(&obs),
+                stamp: obs.stamp_ns,
             };
             self.comms.publish(&LANDMARK_OBS, &message).await?;
         }

@@ -63,9 +63,10 @@ pub struct FilterArgs {
     pub gate: Option<f64>,
     /// Odometry error model K_D,K_LAT,K_TURN,K_DRIFT,K_XY_TURN (m^2/m, m^2/m,
     /// rad^2/rad, rad^2/m, m^2/rad) for the AMF's prediction and the GPF's dead
-    /// reckoning (default: chosen from the input).
+    /// reckoning (default: chosen from the input); `none`: the position model with the
+    /// time-based random walk (`--q-xy`) and no bridging, as before issue 15.
     #[arg(long, value_parser = parse_noise)]
-    pub odometry_noise: Option<OdometryNoise>,
+    pub odometry_noise: Option<NoiseArg>,
     /// Longest time between the two observations of a GPF pairing bridged by odometry
     /// [s]; 0 turns bridging off.
     #[arg(long)]
@@ -96,7 +97,14 @@ fn parse_seed(s: &str) -> Result<SeedPolicy, String> {
     })
 }
 
-fn parse_noise(s: &str) -> Result<OdometryNoise, String> {
+/// `--odometry-noise`: a model, or none.
+#[derive(Debug, Clone, Copy)]
+pub struct NoiseArg(Option<OdometryNoise>);
+
+fn parse_noise(s: &str) -> Result<NoiseArg, String> {
+    if s == "none" {
+        return Ok(NoiseArg(None));
+    }
     let v: Vec<f64> = s
         .split(',')
         .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x}: {e}")))
@@ -112,7 +120,7 @@ fn parse_noise(s: &str) -> Result<OdometryNoise, String> {
         k_xy_turn,
     };
     n.validate().map_err(|e| e.to_string())?;
-    Ok(n)
+    Ok(NoiseArg(Some(n)))
 }
 
 impl FilterArgs {
@@ -174,8 +182,14 @@ impl FilterArgs {
         if let Some(s) = self.seed {
             cfg.seed = s;
         }
-        if let Some(n) = self.odometry_noise {
-            cfg.odometry = Some(n);
+        match self.odometry_noise {
+            Some(NoiseArg(Some(n))) => cfg.odometry = Some(n),
+            Some(NoiseArg(None)) => {
+                cfg.odometry = None;
+                cfg.amf.odometry = None;
+                cfg.amf.model = oberon_gpf::VehicleModel::Position;
+            }
+            None => {}
         }
         if let Some(g) = self.bridge_gap {
             anyhow::ensure!(g >= 0.0 && g.is_finite(), "map: --bridge-gap must be >= 0");
