@@ -158,6 +158,38 @@ async fn the_mapper_offline_on_the_log_and_fed_by_the_replay_give_the_same_maps(
     assert!(offline_gpf.len() >= 3, "too little mapped: {offline_gpf:?}");
     assert!(offline_c.len() >= 3, "too little mapped: {offline_c:?}");
 
+    // issue 15 item 6: the mapper times each observation by the sonar's computed stamp
+    // (mid-valley), carried in LANDMARK_OBS.stamp, not by the publish time
+    let export = Command::new(OBERON)
+        .args(["log", "export", log_s, "--only", "LANDMARK_OBS"])
+        .output()
+        .expect("run log export");
+    assert!(
+        export.status.success(),
+        "log export: {}",
+        String::from_utf8_lossy(&export.stderr)
+    );
+    let scale = doc["log"]["time_scale"].as_f64().expect("time scale");
+    let (mut stamps, mut earlier) = (Vec::new(), 0usize);
+    for line in String::from_utf8_lossy(&export.stdout).lines() {
+        let m: Value = serde_json::from_str(line).expect("export line");
+        let obs = m["payload"]["stamp"].as_u64().expect("payload stamp");
+        let header = m["stamp"].as_u64().expect("header stamp");
+        assert!(obs > 0 && obs <= header, "stamp {obs} vs header {header}");
+        earlier += usize::from(obs < header);
+        stamps.push(obs as f64 * 1e-9 * scale);
+    }
+    assert!(earlier > 0, "no observation stamped before its publication");
+    let track = doc["amf"]["track"].as_array().expect("amf.track");
+    assert!(!track.is_empty());
+    for p in track {
+        let t = f(&p["t"]);
+        assert!(
+            stamps.contains(&t),
+            "AMF observation time {t} is no sonar stamp"
+        );
+    }
+
     // (b) the replay into a fresh hub and a fresh gpf
     let hub = Hub::start();
     let watcher = hub.client("watcher").await;

@@ -196,3 +196,36 @@ fn bad_frames_are_counted_and_other_names_ignored() {
     assert_eq!(feed.observations, 0);
     assert!(out.is_empty());
 }
+
+/// Issue 15 item 6: a LANDMARK_OBS is timed by its own stamp (the sonar's mid-valley
+/// time), not by the header stamp (the publish time); without a stamp, by the header.
+#[test]
+fn an_observation_is_timed_by_its_own_stamp() {
+    let cfg = config(4.0);
+    let mut feed = Feed::new(cfg, None, false).expect("feed");
+    let mut out = Vec::new();
+    // one burst published at 10 s, seen at 8.25 s, 8.5 s and (no stamp) the header
+    let stamps = [8_250_000_000u64, 8_500_000_000, 0];
+    for (k, &s) in stamps.iter().enumerate() {
+        let o = LandmarkObs {
+            stamp: s,
+            ..obs(k, (5.0, 3.0), 0.3)
+        };
+        let h = header("LANDMARK_OBS", LANDMARK_OBS.schema(), 10_000_000_000);
+        let bytes = codec::encode_to_vec(&o, "obs").expect("encodes");
+        assert!(feed.frame(&h, &bytes, &mut out));
+    }
+    let (res, _) = feed.finish().expect("finish");
+    let times: Vec<f64> = res.amf.track.iter().map(|p| p.t).collect();
+    // mission time = stamp [s] x the time scale (4)
+    assert_eq!(times, [8.25 * 4.0, 8.5 * 4.0, 10.0 * 4.0]);
+    // a stamp later than the header is impossible: it is clamped to the header
+    let mut feed = Feed::new(config(1.0), None, false).expect("feed");
+    let o = LandmarkObs {
+        stamp: 11_000_000_000,
+        ..obs(0, (5.0, 3.0), 0.3)
+    };
+    feed.landmark(10.0, &o, &mut out);
+    let (res, _) = feed.finish().expect("finish");
+    assert_eq!(res.amf.track[0].t, 10.0);
+}
