@@ -7,11 +7,17 @@
 //!   ([`projection`], eq. 4.34-4.36) run on a schedule apart from the O(1) updates
 //!   ([`scheduler`], [`gpf`]), and the absolute map / vehicle fix deduced from it
 //!   ([`absolute`], eq. 4.42);
-//! - the **AMF** (absolute map filter, EKF-SLAM, thesis ch. 2) in [`amf`];
+//! - the **AMF** (absolute map filter, EKF-SLAM, thesis ch. 2) in [`amf`], and the
+//!   odometry error model both filters share ([`motion`]);
+//! - a textbook EKF-SLAM written apart from the AMF, as the reference the figures are
+//!   ratios to ([`baseline`]);
 //! - online data association by NIS gating ([`association`]);
 //! - a loader for the UTIAS MRCLAM text files ([`mrclam`]); the incremental
 //!   [`mapper`] that feeds events one at a time through both filters, and the offline
-//!   runner over a time-ordered event list built on it ([`offline`]);
+//!   runner over a time-ordered event list built on it ([`offline`]); the events,
+//!   configuration and results they share ([`vocabulary`], [`id`]), the settings
+//!   chosen from what an input carries ([`defaults`]) and the run's metrics
+//!   ([`evaluate`], [`metrics`]);
 //! - what the suite's bus messages (LANDMARK_OBS, HEADING, THRUSTER_CMD) mean to the
 //!   mapper, in [`feed`]: shared by the bus process and `oberon map run` over a log, so
 //!   that both compute the same maps from the same messages;
