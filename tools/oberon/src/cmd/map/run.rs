@@ -410,6 +410,11 @@ pub fn text(input: &std::path::Path, res: &OfflineResult, hist: &History) -> Str
             .seed
             .map_or_else(|| "-".to_string(), |s| s.to_string())
     );
+    let _ = writeln!(
+        o,
+        "GPF: {} ACRM observations bridged through odometry; its gates rejected {} ACRM and {} landmark observations; {} observations skipped by max_landmarks",
+        s.acrm_bridged, s.acrm_rejected, s.gpf_rejected, s.capped
+    );
     if res.gpf.components > 1 {
         let _ = writeln!(
             o,
