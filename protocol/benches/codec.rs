@@ -80,6 +80,7 @@ fn layout_bench(c: &mut Criterion) {
         heading: 1.0,
         sigma_heading: 0.01,
         label: Some(3),
+        stamp: 1_797_449_192_817_106_713,
     };
     let ping = SonarPing {
         bearing: 0.3,

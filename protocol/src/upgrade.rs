@@ -53,7 +53,7 @@ pub fn frame_from_v1(frame: &Frame, max_frame: usize) -> Result<Frame, UpgradeEr
 mod tests {
     use super::*;
     use crate::header::HeaderRef;
-    use crate::payloads::{Heading, LandmarkObs};
+    use crate::payloads::{Heading, LandmarkObsV1};
     use crate::topic::Payload;
 
     /// A frame as protocol 1 laid it out.
@@ -81,7 +81,8 @@ mod tests {
 
     #[test]
     fn a_v1_frame_becomes_the_same_message_in_v2() {
-        let obs = LandmarkObs {
+        // A protocol-1 log holds LandmarkObs as version 1 laid it out.
+        let obs = LandmarkObsV1 {
             range: 4.5,
             bearing: -0.25,
             sigma_range: 0.1,
@@ -90,12 +91,12 @@ mod tests {
             sigma_heading: 0.01,
             label: Some(3),
         };
-        let old = v1_frame(&header("LANDMARK_OBS", LandmarkObs::SCHEMA), &obs);
+        let old = v1_frame(&header("LANDMARK_OBS", LandmarkObsV1::SCHEMA), &obs);
         let new = frame_from_v1(&old, 1 << 20).expect("upgrades");
         assert_ne!(old.as_bytes(), new.as_bytes(), "the layouts differ");
         let h = new.header().expect("v2 header");
-        assert_eq!(h, header("LANDMARK_OBS", LandmarkObs::SCHEMA));
-        let back: LandmarkObs = codec::decode_exact(new.payload(), "payload").expect("v2");
+        assert_eq!(h, header("LANDMARK_OBS", LandmarkObsV1::SCHEMA));
+        let back: LandmarkObsV1 = codec::decode_exact(new.payload(), "payload").expect("v2");
         assert_eq!(back, obs);
     }
 

@@ -78,7 +78,7 @@ fn the_catalogue_matches_its_golden_copy() {
 fn an_unversioned_layout_change_is_caught() {
     let golden = current();
     let mut edited = golden.clone();
-    let fields = &mut edited["types"]["Heading"]["layout"]["containers"]["Heading"]["STRUCT"];
+    let fields = &mut edited["types"]["Heading/v1"]["layout"]["containers"]["Heading"]["STRUCT"];
     fields
         .as_array_mut()
         .expect("Heading is a struct")
@@ -86,11 +86,11 @@ fn an_unversioned_layout_change_is_caught() {
     let found = differences(&golden, &edited);
     assert_eq!(found.len(), 1, "{found:?}");
     assert!(
-        found[0].contains("Heading: its layout changed"),
+        found[0].contains("Heading/v1: its layout changed"),
         "{found:?}"
     );
 
-    edited["types"]["Heading"]["version"] = 2.into();
+    edited["types"]["Heading/v1"]["version"] = 2.into();
     let found = differences(&golden, &edited);
     assert!(found[0].contains("version 1 -> 2"), "{found:?}");
 }

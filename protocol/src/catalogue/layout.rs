@@ -15,6 +15,7 @@ use serde_reflection::{
     ContainerFormat, Format, Named, Registry, Tracer, TracerConfig, VariantFormat,
 };
 
+use crate::catalogue::trace::trace;
 use crate::control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};
 use crate::header::Header;
 use crate::payloads::{MapFilter, PidAxis, PidMode, PAYLOAD_TYPES};
@@ -33,13 +34,6 @@ fn traced<T>(what: &str, result: serde_reflection::Result<T>) -> Result<T, Layou
         what: what.to_owned(),
         reason: e.to_string(),
     })
-}
-
-/// Traces one type into `tracer`; the payload registry holds one per type.
-pub fn trace<T: serde::de::DeserializeOwned>(
-    tracer: &mut Tracer,
-) -> serde_reflection::Result<Format> {
-    tracer.trace_simple_type::<T>().map(|(format, _)| format)
 }
 
 /// The whole wire: every payload type, the header, the handshake and the
@@ -128,7 +122,7 @@ pub fn golden() -> Result<Value, LayoutError> {
     for codec in PAYLOAD_TYPES {
         let top = &tops[codec.type_name];
         types.insert(
-            codec.type_name.to_owned(),
+            format!("{}/v{}", codec.type_name, codec.version),
             json!({
                 "version": codec.version,
                 "schema": codec.schema,

@@ -11,8 +11,9 @@
 
 pub mod layout;
 pub mod schema;
+pub mod trace;
 
-use crate::payloads::{MessageInfo, PayloadCodec, MESSAGES, PAYLOAD_TYPES};
+use crate::payloads::{self, MessageInfo, PayloadCodec, MESSAGES, PAYLOAD_TYPES};
 
 /// Every message of the suite, in the table's order.
 pub fn messages() -> &'static [MessageInfo] {
@@ -26,12 +27,12 @@ pub fn payload_types() -> &'static [PayloadCodec] {
 
 /// The catalogue entry of a message name.
 pub fn message(name: &str) -> Option<&'static MessageInfo> {
-    MESSAGES.iter().find(|m| m.name == name)
+    payloads::message_info(name)
 }
 
 /// The payload type of a schema id, when this build knows it.
 pub fn payload_type(schema: u32) -> Option<&'static PayloadCodec> {
-    PAYLOAD_TYPES.iter().find(|c| c.schema == schema)
+    payloads::payload_codec(schema)
 }
 
 /// Up to `n` known message names closest to `name` (edit distance, then

@@ -19,7 +19,8 @@ use schemars::JsonSchema;
 use serde::{de::DeserializeOwned, Serialize};
 use serde_reflection::{Format, Tracer};
 
-use crate::catalogue::{layout, schema};
+use crate::catalogue::schema::json_schema;
+use crate::catalogue::trace::trace;
 use crate::codec::{self, Layout};
 use crate::topic::{Payload, Topic};
 
@@ -77,15 +78,18 @@ const fn codec_of<T: Payload + JsonSchema>() -> PayloadCodec {
         schema: T::SCHEMA,
         to_json: to_json::<T>,
         from_json: from_json::<T>,
-        json_schema: schema::json_schema::<T>,
-        trace: layout::trace::<T>,
+        json_schema: json_schema::<T>,
+        trace: trace::<T>,
         upgrade_v1: upgrade_v1::<T>,
     }
 }
 
 macro_rules! payload_types {
-    ($($ty:ty => $type_name:literal),* $(,)?) => {
-        $(impl Payload for $ty { const TYPE_NAME: &'static str = $type_name; })*
+    ($($ty:ty => $type_name:literal $(v $version:literal)?),* $(,)?) => {
+        $(impl Payload for $ty {
+            const TYPE_NAME: &'static str = $type_name;
+            $(const VERSION: u32 = $version;)?
+        })*
         /// Every payload type this build knows, for decoding by schema id.
         pub const PAYLOAD_TYPES: &[PayloadCodec] = &[
             codec_of::<f64>(), codec_of::<String>(), codec_of::<Vec<u8>>(),
@@ -102,7 +106,9 @@ payload_types! {
     Depth => "Depth",
     SonarPing => "SonarPing",
     PrincipalReturn => "PrincipalReturn",
-    LandmarkObs => "LandmarkObs",
+    // Version 2 added `stamp`; version 1 stays readable for old logs.
+    LandmarkObs => "LandmarkObs" v 2,
+    LandmarkObsV1 => "LandmarkObs" v 1,
     VsiQuery => "VsiQuery",
     VsiReply => "VsiReply",
     PidSetpoint => "PidSetpoint",
@@ -185,12 +191,12 @@ catalogue! {
 
 /// The payload type of a known message name.
 pub fn message_info(name: &str) -> Option<&'static MessageInfo> {
-    crate::catalogue::message(name)
+    MESSAGES.iter().find(|m| m.name == name)
 }
 
 /// The payload codec of a schema id, when this build knows the type.
 pub fn payload_codec(schema: u32) -> Option<&'static PayloadCodec> {
-    crate::catalogue::payload_type(schema)
+    PAYLOAD_TYPES.iter().find(|c| c.schema == schema)
 }
 
 /// Decodes a payload to JSON by its schema id (the name only disambiguates

@@ -29,8 +29,8 @@
 
 use nalgebra::Vector2;
 use oberon_protocol::payloads::{
-    Heading, LandmarkObs, SimTruth, SimWorld, ThrusterCmd, HEADING, LANDMARK_OBS, SIM_TRUTH,
-    SIM_WORLD, THRUSTER_CMD,
+    Heading, LandmarkObs, LandmarkObsV1, SimTruth, SimWorld, ThrusterCmd, HEADING, LANDMARK_OBS,
+    SIM_TRUTH, SIM_WORLD, THRUSTER_CMD,
 };
 use oberon_protocol::{codec, HeaderRef, Payload, Topic};
 
@@ -113,6 +113,10 @@ fn decode<T: Payload>(topic: &Topic<T>, h: &HeaderRef<'_>, payload: &[u8]) -> Re
             topic.schema()
         )));
     }
+    decode_exact(h, payload)
+}
+
+fn decode_exact<T: Payload>(h: &HeaderRef<'_>, payload: &[u8]) -> Result<T, GpfError> {
     codec::decode_exact::<T>(payload, "payload")
         .map_err(|e| GpfError::InvalidObservation(format!("{} from {}: {e}", h.name, h.source)))
 }
@@ -193,6 +197,11 @@ impl Feed {
     pub fn frame(&mut self, h: &HeaderRef<'_>, payload: &[u8], out: &mut Vec<Output>) -> bool {
         let t = self.time(h.stamp);
         let r = match h.name {
+            "LANDMARK_OBS" if h.schema == LandmarkObsV1::SCHEMA => {
+                // A log recorded before LandmarkObs version 2.
+                decode_exact::<LandmarkObsV1>(h, payload)
+                    .map(|o| self.landmark(t, &LandmarkObs::from(o), out))
+            }
             "LANDMARK_OBS" => decode(&LANDMARK_OBS, h, payload).map(|o| self.landmark(t, &o, out)),
             "HEADING" => decode(&HEADING, h, payload).map(|v| self.heading(t, &v, out)),
             "THRUSTER_CMD" => decode(&THRUSTER_CMD, h, payload).map(|c| self.thrust(t, &c, out)),
