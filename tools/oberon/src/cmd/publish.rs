@@ -24,10 +24,11 @@ pub struct PubArgs {
     pub client: ClientArgs,
     /// Message name, such as PID_SETPOINT.
     pub name: String,
-    /// Fields as FIELD=VALUE; VALUE is JSON when it parses, else a string.
-    /// A field with a unit takes a suffix (heading=90deg, depth=50cm); a
-    /// bare number is in the field's unit. Dotted fields (output.port=0.5)
-    /// build nested records.
+    /// Fields as FIELD=VALUE, typed by the message's schema (`oberon msg
+    /// show NAME`): a number takes a unit suffix (heading=90deg,
+    /// depth=50cm), a bare one is in the field's unit; strings as given;
+    /// arrays and records as JSON; `null` for an optional field. Dotted
+    /// fields (output.port=0.5) build nested records.
     pub fields: Vec<String>,
     /// Send a name outside the catalogue as a generic KeyValues record.
     #[arg(long)]
