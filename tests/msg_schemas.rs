@@ -176,6 +176,7 @@ fn an_extra_or_missing_field_fails_and_unknown_schemas_stay_raw() {
             heading: 1.0,
             sigma_heading: 0.01,
             label,
+            stamp: t0,
         };
         write(&mut w, t0 + 1 + i as u64, &LANDMARK_OBS, &obs);
     }
