@@ -38,12 +38,13 @@ fn traced<T>(what: &str, result: serde_reflection::Result<T>) -> Result<T, Layou
 
 /// The whole wire: every payload type, the header, the handshake and the
 /// control frames, with the formats of the payload types themselves.
-pub fn registry() -> Result<(Registry, BTreeMap<&'static str, Format>), LayoutError> {
+/// The formats are keyed by schema id: two versions of a type share its name.
+pub fn registry() -> Result<(Registry, BTreeMap<u32, Format>), LayoutError> {
     let mut tracer = Tracer::new(TracerConfig::default());
     let mut tops = BTreeMap::new();
     for codec in PAYLOAD_TYPES {
         let format = traced(codec.type_name, (codec.trace)(&mut tracer))?;
-        tops.insert(codec.type_name, format);
+        tops.insert(codec.schema, format);
     }
     // Enums nested in other types are traced on their own so that every
     // variant is seen, not only the first.
@@ -120,7 +121,7 @@ pub fn golden() -> Result<Value, LayoutError> {
     let (registry, tops) = registry()?;
     let mut types = serde_json::Map::new();
     for codec in PAYLOAD_TYPES {
-        let top = &tops[codec.type_name];
+        let top = &tops[&codec.schema];
         types.insert(
             format!("{}/v{}", codec.type_name, codec.version),
             json!({

@@ -20,7 +20,7 @@ use oberon_logfile::LogReader;
 use oberon_protocol::payloads::{SimTruth, SimWorld, SIM_TRUTH, SIM_WORLD};
 use oberon_protocol::{codec, HeaderRef, Payload, Topic};
 
-use super::run::FilterArgs;
+use super::filter_args::FilterArgs;
 
 /// What the conversion skipped.
 #[derive(Debug, Default, Clone)]

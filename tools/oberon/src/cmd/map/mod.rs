@@ -4,6 +4,8 @@
 //! `plot` is `run` with figures only.
 
 pub mod baseline;
+pub mod execute;
+pub mod filter_args;
 pub mod import;
 pub mod input;
 pub mod log_input;

@@ -27,7 +27,8 @@ use oberon_gpf::Event;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::run::FilterArgs;
+use super::execute::execute;
+use super::filter_args::FilterArgs;
 
 #[derive(Debug, Args)]
 pub struct PlotArgs {
@@ -42,7 +43,7 @@ pub struct PlotArgs {
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {
-    let x = super::run::execute(&args.input, &args.filter)?;
+    let x = execute(&args.input, &args.filter)?;
     for f in write_all(&args.out, &x.events, &x.result, &x.history)? {
         println!("wrote {}", f.display());
     }
