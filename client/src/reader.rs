@@ -1,7 +1,7 @@
 //! Reading frames from a byte stream: the one reader that the client's and
 //! the hub's read loops use, in the handshake and in the main loop alike.
 //!
-//! Two phases (STYLE.md 2): [`FrameReader::next_buffered`] cuts a whole
+//! Two phases (docs/style.md 2): [`FrameReader::next_buffered`] cuts a whole
 //! frame out of what has arrived ("incomplete" is not an error, a protocol
 //! violation is); [`FrameReader::fill`] reads more. The length is checked
 //! against the maximum before the buffer grows for it.

@@ -3,7 +3,7 @@
 //! It holds the header, the frame codec (the only code that names the
 //! encoding), the handshake and control frames, name and source globs,
 //! typed topics with schema ids, the zenoh key scheme, and the payload of
-//! every message in DESIGN.md's table.
+//! every message in docs/design.md's table.
 //! It must not do I/O or depend on a runtime or a transport (no tokio, no
 //! zenoh): file tools, fuzzers and other-language generators depend on it
 //! alone. The client is `oberon-client`; routing belongs to `oberon-hub`.

@@ -1,4 +1,4 @@
-//! Validation of message and process names (DESIGN.md, "Header").
+//! Validation of message and process names (docs/wire-protocol.md, "Names and globs").
 
 /// Longest message name on the wire.
 pub const MAX_MESSAGE_NAME: usize = 64;

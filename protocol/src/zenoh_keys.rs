@@ -1,4 +1,4 @@
-//! The zenoh key expressions of OberonSuite (DESIGN.md; issue 7):
+//! The zenoh key expressions of OberonSuite (docs/wire-protocol.md, "Zenoh"):
 //!
 //! ```text
 //! oberon/<domain>/msg/<NAME>/<source>          broadcast

@@ -1,6 +1,6 @@
 //! Streaming frame decoder: push bytes in, pull frames or undecodable stretches out.
 //!
-//! Reading is two-phase (STYLE.md 2): a [`Framer`] first says whether a whole
+//! Reading is two-phase (docs/style.md 2): a [`Framer`] first says whether a whole
 //! frame has arrived at a sync byte, then parses it. "Incomplete" is not an
 //! error. Bytes that cannot start a valid frame are skipped one at a time up to
 //! the next sync byte and reported, merged into one [`Undecodable`] per

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// One measurement, as DESIGN.md's `--json` fixes the keys.
+/// One measurement, with the keys docs/performance.md documents for `--json`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct BenchResult {
     pub pattern: String,
