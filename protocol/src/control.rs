@@ -1,4 +1,4 @@
-//! Control frames and the handshake (docs/wire-protocol.md, "Handshake").
+//! Control frames and the handshake (DESIGN.md, "Wire protocol v1").
 
 use bytes::BytesMut;
 use serde::{Deserialize, Serialize};

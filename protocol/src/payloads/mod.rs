@@ -1,4 +1,4 @@
-//! Payload types for every message in docs/design.md's table, their topics, and a
+//! Payload types for every message in DESIGN.md's table, their topics, and a
 //! registry that maps names and schema ids to JSON codecs (for `spy`, `pub`
 //! and log export).
 
@@ -94,7 +94,7 @@ payload_types! {
 macro_rules! topics {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(pub const $name: Topic<$ty> = Topic::new(stringify!($name));)*
-        /// Every message name of docs/design.md's table with its payload type.
+        /// Every message name of DESIGN.md's table with its payload type.
         pub const MESSAGES: &[MessageInfo] = &[
             $(MessageInfo { name: stringify!($name), codec: codec_of::<$ty>() }),*
         ];
