@@ -369,3 +369,128 @@ fn generic_payload_table_matches_the_code() {
     let actual: BTreeSet<(&str, &str)> = ids.iter().map(|(t, s)| (*t, s.as_str())).collect();
     assert_eq!(documented, actual, "generic payload table differs");
 }
+
+/// A serde-reflection format from `catalogue.json`, spelled as this
+/// document spells types (`f64`, `string`, `Option<T>`, `Vec<T>`, `[T; N]`).
+fn doc_type(format: &serde_json::Value) -> String {
+    use serde_json::Value;
+    match format {
+        Value::String(primitive) => match primitive.as_str() {
+            "STR" => "string".to_owned(),
+            other => other.to_lowercase(),
+        },
+        Value::Object(map) => {
+            let (kind, inner) = map.iter().next().expect("a format has one key");
+            match kind.as_str() {
+                "TYPENAME" => inner.as_str().unwrap_or("?").to_owned(),
+                "OPTION" => format!("Option<{}>", doc_type(inner)),
+                "SEQ" => format!("Vec<{}>", doc_type(inner)),
+                "TUPLEARRAY" => format!("[{}; {}]", doc_type(&inner["CONTENT"]), inner["SIZE"]),
+                "MAP" => format!(
+                    "BTreeMap<{}, {}>",
+                    doc_type(&inner["KEY"]),
+                    doc_type(&inner["VALUE"])
+                ),
+                other => panic!("catalogue.json: format {other} is not spelled by the document"),
+            }
+        }
+        other => panic!("catalogue.json: unexpected format {other}"),
+    }
+}
+
+/// What the catalogue says a container is: `field: type` in order, or the
+/// enum's variant names by index (lowercased, as serde names them there).
+fn catalogue_containers() -> std::collections::BTreeMap<String, Vec<String>> {
+    let golden: serde_json::Value =
+        serde_json::from_str(include_str!("../catalogue.json")).expect("catalogue.json parses");
+    let mut containers = std::collections::BTreeMap::new();
+    let types = golden["types"].as_object().expect("types");
+    for ty in types.values() {
+        let found = ty["layout"]["containers"].as_object().expect("containers");
+        for (name, body) in found {
+            let entries = if let Some(fields) = body.get("STRUCT").and_then(|f| f.as_array()) {
+                fields
+                    .iter()
+                    .flat_map(|f| f.as_object().expect("a field is one key"))
+                    .map(|(field, format)| format!("{field}: {}", doc_type(format)))
+                    .collect()
+            } else if let Some(variants) = body.get("ENUM").and_then(|v| v.as_object()) {
+                let mut by_index: Vec<(u32, String)> = variants
+                    .iter()
+                    .map(|(i, v)| {
+                        let name = v
+                            .as_object()
+                            .and_then(|o| o.keys().next())
+                            .expect("variant");
+                        (i.parse().expect("index"), name.to_lowercase())
+                    })
+                    .collect();
+                by_index.sort();
+                by_index
+                    .into_iter()
+                    .map(|(i, n)| format!("{i} {n}"))
+                    .collect()
+            } else {
+                panic!("catalogue.json: container {name} is neither a struct nor an enum")
+            };
+            containers.insert(name.clone(), entries);
+        }
+    }
+    containers
+}
+
+/// The document's layout list: per `- `Name`:` bullet, its `field: type`
+/// code spans in order, or its `N `Variant`` pairs.
+fn documented_layouts() -> std::collections::BTreeMap<String, Vec<String>> {
+    let mut bullets: Vec<String> = Vec::new();
+    for line in section("layouts") {
+        let trimmed = line.trim_start();
+        if trimmed.starts_with("- `") {
+            bullets.push(trimmed[2..].to_owned());
+        } else if let Some(last) = bullets.last_mut() {
+            last.push(' ');
+            last.push_str(trimmed);
+        }
+    }
+    let mut layouts = std::collections::BTreeMap::new();
+    for bullet in bullets {
+        // Odd segments are code spans.
+        let segments: Vec<&str> = bullet.split('`').collect();
+        let name = segments[1].to_owned();
+        let mut entries = Vec::new();
+        for (i, span) in segments.iter().enumerate().skip(3).step_by(2) {
+            let span = span.split_whitespace().collect::<Vec<_>>().join(" ");
+            let before = segments[i - 1].trim_end();
+            if span.contains(": ") {
+                entries.push(span);
+            } else if let Some(index) = before.rsplit([' ', ',', ':']).next() {
+                if index.parse::<u32>().is_ok() {
+                    entries.push(format!("{index} {}", span.to_lowercase()));
+                }
+            }
+        }
+        assert!(
+            layouts.insert(name.clone(), entries).is_none(),
+            "{name} twice"
+        );
+    }
+    layouts
+}
+
+#[test]
+fn payload_layouts_match_the_catalogue() {
+    let documented = documented_layouts();
+    let golden = catalogue_containers();
+    let doc_names: BTreeSet<&String> = documented.keys().collect();
+    let golden_names: BTreeSet<&String> = golden.keys().collect();
+    assert_eq!(
+        doc_names, golden_names,
+        "documented payload types differ from catalogue.json"
+    );
+    for (name, entries) in &golden {
+        assert_eq!(
+            &documented[name], entries,
+            "docs/wire-protocol.md's layout of {name} differs from protocol/catalogue.json"
+        );
+    }
+}
