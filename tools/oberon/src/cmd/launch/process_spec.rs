@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use oberon_protocol::units::de as units;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -42,9 +43,9 @@ pub struct ProcessSpec {
     #[serde(default = "five")]
     pub max_restarts: u32,
     /// First restart delay, seconds; doubles per consecutive failure.
-    #[serde(default = "half")]
+    #[serde(default = "half", deserialize_with = "units::seconds")]
     pub backoff: f64,
-    #[serde(default = "ten")]
+    #[serde(default = "ten", deserialize_with = "units::seconds")]
     pub backoff_max: f64,
     /// A group name, for starting part of a mission.
     #[serde(default)]
