@@ -1,5 +1,5 @@
 //! Leave-one-out tuning of the default odometry noise and bridge gap on the MRCLAM
-//! dataset 6 robots (the table in the README): for each held-out robot the grid point
+//! dataset 6 robots (the table in docs/mapping.md): for each held-out robot the grid point
 //! is chosen on the other four and then scored on the held-out one.
 //!
 //!     cargo run --release -p oberon-gpf --example mrclam_tune -- tests/data/mrclam6 1.0

@@ -8,13 +8,13 @@
 //! start at the first truth pose (as the textbook baseline does), so that the maps'
 //! frame is the truth's and the NEES means something; truth is used for nothing else.
 //!
-//! The values were chosen on the MRCLAM dataset 6 robots by leave-one-out (README).
+//! The values were chosen on the MRCLAM dataset 6 robots by leave-one-out (docs/mapping.md).
 
 use crate::amf::VehicleModel;
 use crate::motion::OdometryNoise;
 use crate::vocabulary::{Event, OfflineConfig};
 
-/// The longest bridge [s] with odometry (leave-one-out choice, README).
+/// The longest bridge [s] with odometry (leave-one-out choice, docs/mapping.md).
 pub const BRIDGE_GAP: f64 = 40.0;
 
 /// What the input carries.

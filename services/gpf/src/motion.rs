@@ -33,7 +33,7 @@ pub struct OdometryNoise {
 }
 
 impl Default for OdometryNoise {
-    /// The values chosen on the MRCLAM dev set (leave-one-out, see the README).
+    /// The values chosen on the MRCLAM dev set (leave-one-out, see docs/mapping.md).
     fn default() -> Self {
         Self {
             k_d: 1e-4,

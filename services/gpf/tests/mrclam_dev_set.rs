@@ -12,7 +12,7 @@
 //! baseline's median RMSE is within 10 % of the issue's figure (0.086 m at 1 degree).
 //!
 //! Not met, so asserted only as regression bounds: the issue asks for each filter's
-//! median aligned RMSE to be at most the baseline's. Measured (README): the AMF is
+//! median aligned RMSE to be at most the baseline's. Measured (docs/mapping.md): the AMF is
 //! about 1.4x and the GPF about 2.4x the baseline's median; the bounds below (2x, 3.5x)
 //! catch a regression, not the goal.
 

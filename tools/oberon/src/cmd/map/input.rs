@@ -1,5 +1,5 @@
-//! Reading `map run`'s input: the JSONL event format (one object per line; see the
-//! README's "Mapping" section), or an MCAP log of the suite (recognised by its magic;
+//! Reading `map run`'s input: the JSONL event format (one object per line; see
+//! docs/mapping.md), or an MCAP log of the suite (recognised by its magic;
 //! see [`super::log_input`]).
 
 use std::io::{BufRead, BufReader};

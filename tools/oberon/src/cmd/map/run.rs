@@ -202,7 +202,7 @@ impl FilterArgs {
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// JSONL event file (see the README's "Mapping" section) or an MCAP log of the suite.
+    /// JSONL event file (see docs/mapping.md) or an MCAP log of the suite.
     #[arg(long, short = 'i', required_unless_present = "print_config")]
     pub input: Option<PathBuf>,
     /// Print one JSON document instead of text.
