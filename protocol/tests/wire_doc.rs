@@ -370,7 +370,7 @@ fn generic_payload_table_matches_the_code() {
     assert_eq!(documented, actual, "generic payload table differs");
 }
 
-/// A serde-reflection format from `catalogue.json`, spelled as this
+/// A serde-reflection format from the catalogue, spelled as this
 /// document spells types (`f64`, `string`, `Option<T>`, `Vec<T>`, `[T; N]`).
 fn doc_type(format: &serde_json::Value) -> String {
     use serde_json::Value;
@@ -391,18 +391,19 @@ fn doc_type(format: &serde_json::Value) -> String {
                     doc_type(&inner["KEY"]),
                     doc_type(&inner["VALUE"])
                 ),
-                other => panic!("catalogue.json: format {other} is not spelled by the document"),
+                other => panic!("catalogue: format {other} is not spelled by the document"),
             }
         }
-        other => panic!("catalogue.json: unexpected format {other}"),
+        other => panic!("catalogue: unexpected format {other}"),
     }
 }
 
-/// What the catalogue says a container is: `field: type` in order, or the
-/// enum's variant names by index (lowercased, as serde names them there).
+/// What this build's catalogue says a container is (the layouts that
+/// `protocol/catalogue.json` keeps a golden copy of): `field: type` in
+/// order, or the enum's variant names by index (lowercased, as serde names
+/// them there).
 fn catalogue_containers() -> std::collections::BTreeMap<String, Vec<String>> {
-    let golden: serde_json::Value =
-        serde_json::from_str(include_str!("../catalogue.json")).expect("catalogue.json parses");
+    let golden = oberon_protocol::catalogue::layout::golden().expect("every type traces");
     let mut containers = std::collections::BTreeMap::new();
     let types = golden["types"].as_object().expect("types");
     for ty in types.values() {
@@ -431,7 +432,7 @@ fn catalogue_containers() -> std::collections::BTreeMap<String, Vec<String>> {
                     .map(|(i, n)| format!("{i} {n}"))
                     .collect()
             } else {
-                panic!("catalogue.json: container {name} is neither a struct nor an enum")
+                panic!("catalogue: container {name} is neither a struct nor an enum")
             };
             containers.insert(name.clone(), entries);
         }
@@ -485,12 +486,12 @@ fn payload_layouts_match_the_catalogue() {
     let golden_names: BTreeSet<&String> = golden.keys().collect();
     assert_eq!(
         doc_names, golden_names,
-        "documented payload types differ from catalogue.json"
+        "documented payload types differ from the catalogue"
     );
     for (name, entries) in &golden {
         assert_eq!(
             &documented[name], entries,
-            "docs/wire-protocol.md's layout of {name} differs from protocol/catalogue.json"
+            "docs/wire-protocol.md's layout of {name} differs from the catalogue"
         );
     }
 }
