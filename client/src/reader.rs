@@ -4,10 +4,11 @@
 //! Two phases (STYLE.md 2): [`FrameReader::next_buffered`] cuts a whole
 //! frame out of what has arrived ("incomplete" is not an error, a protocol
 //! violation is); [`FrameReader::fill`] reads more. The length is checked
-//! against the maximum before the buffer grows for it.
+//! against the maximum before the buffer grows for it, and a frame once
+//! begun must be whole within the frame deadline, however the peer drips it.
 
 use std::io;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use bytes::BytesMut;
 use oberon_protocol::frame::{split_frame, Frame, FrameError};
@@ -16,6 +17,9 @@ use tokio::io::{AsyncRead, AsyncReadExt};
 /// Bytes the buffer keeps free before a read; reads are at least this big.
 const READ_CHUNK: usize = 64 * 1024;
 const MIN_FREE: usize = 4096;
+/// How long a frame may take from its first byte to its last by default:
+/// 16 MiB at 2 MB/s; a peer that drips a frame slower is cut off.
+pub const DEFAULT_FRAME_DEADLINE: Duration = Duration::from_secs(10);
 
 /// Why no frame could be read.
 #[derive(Debug, thiserror::Error)]
@@ -33,6 +37,9 @@ pub enum ReadError {
     Idle(Duration),
     #[error("malformed frame: {0}")]
     Frame(#[from] FrameError),
+    /// A frame was begun and not finished within the deadline.
+    #[error("a frame begun {:.1} s ago is still incomplete ({buffered} bytes of it received)", .deadline.as_secs_f64())]
+    FrameDeadline { deadline: Duration, buffered: usize },
 }
 
 /// A stream and the bytes read from it that are not yet a whole frame.
@@ -41,6 +48,9 @@ pub struct FrameReader<R> {
     stream: R,
     buf: BytesMut,
     max_frame: usize,
+    frame_deadline: Duration,
+    /// When the first byte of the incomplete frame in `buf` was seen.
+    begun: Option<Instant>,
 }
 
 impl<R: AsyncRead + Unpin> FrameReader<R> {
@@ -51,11 +61,26 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
     /// Continues with bytes already read from `stream` (after a handshake
     /// read on the unsplit socket, say).
     pub fn with_buffer(stream: R, buf: BytesMut, max_frame: usize) -> FrameReader<R> {
+        let begun = (!buf.is_empty()).then(Instant::now);
         FrameReader {
             stream,
             buf,
             max_frame,
+            frame_deadline: DEFAULT_FRAME_DEADLINE,
+            begun,
         }
+    }
+
+    /// Sets how long a frame may take once begun.
+    pub fn with_frame_deadline(mut self, deadline: Duration) -> FrameReader<R> {
+        self.frame_deadline = deadline;
+        self
+    }
+
+    /// Changes the largest frame accepted (the hub reads the hello with a
+    /// small one, then the data frames with the configured one).
+    pub fn set_max_frame(&mut self, max_frame: usize) {
+        self.max_frame = max_frame;
     }
 
     /// The stream and the bytes read ahead of the last frame.
@@ -65,21 +90,47 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
 
     /// A whole frame already buffered, if there is one.
     pub fn next_buffered(&mut self) -> Result<Option<Frame>, FrameError> {
-        split_frame(&mut self.buf, self.max_frame)
+        let frame = split_frame(&mut self.buf, self.max_frame)?;
+        if frame.is_some() {
+            // What follows the frame arrived with it: its clock starts now.
+            self.begun = (!self.buf.is_empty()).then(Instant::now);
+        }
+        Ok(frame)
     }
 
-    /// Reads what has arrived, waiting at most `idle` for it.
+    /// Reads what has arrived, waiting at most `idle` for it, and never
+    /// past the deadline of a frame already begun.
     pub async fn fill(&mut self, idle: Duration) -> Result<(), ReadError> {
         if self.buf.capacity() - self.buf.len() < MIN_FREE {
-            self.buf.reserve(READ_CHUNK);
+            // Never more than a frame's worth ahead of the length check.
+            self.buf
+                .reserve(READ_CHUNK.min(self.max_frame.max(MIN_FREE)));
         }
-        match tokio::time::timeout(idle, self.stream.read_buf(&mut self.buf)).await {
+        let mut wait = idle;
+        let mut by_deadline = false;
+        if let Some(begun) = self.begun {
+            let left = self.frame_deadline.saturating_sub(begun.elapsed());
+            if left < wait {
+                wait = left;
+                by_deadline = true;
+            }
+        }
+        match tokio::time::timeout(wait, self.stream.read_buf(&mut self.buf)).await {
             Ok(Ok(0)) if self.buf.is_empty() => Err(ReadError::Closed),
             Ok(Ok(0)) => Err(ReadError::ClosedInFrame {
                 buffered: self.buf.len(),
             }),
-            Ok(Ok(_)) => Ok(()),
+            Ok(Ok(_)) => {
+                if self.begun.is_none() {
+                    self.begun = Some(Instant::now());
+                }
+                Ok(())
+            }
             Ok(Err(e)) => Err(ReadError::Io(e)),
+            Err(_) if by_deadline => Err(ReadError::FrameDeadline {
+                deadline: self.frame_deadline,
+                buffered: self.buf.len(),
+            }),
             Err(_) => Err(ReadError::Idle(idle)),
         }
     }
@@ -132,6 +183,29 @@ mod tests {
             matches!(end, Err(ReadError::ClosedInFrame { .. })),
             "{end:?}"
         );
+    }
+
+    #[tokio::test]
+    async fn a_dripped_frame_misses_its_deadline_though_bytes_keep_coming() {
+        let bytes = ping_bytes(1);
+        let (mut tx, rx) = tokio::io::duplex(64);
+        let mut reader = FrameReader::new(rx, 1024).with_frame_deadline(Duration::from_millis(300));
+        let drip = tokio::spawn(async move {
+            use tokio::io::AsyncWriteExt;
+            for b in &bytes[..bytes.len() - 1] {
+                if tx.write_all(&[*b]).await.is_err() {
+                    return;
+                }
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+            tokio::time::sleep(Duration::from_secs(5)).await;
+        });
+        let end = reader.read_frame(Duration::from_secs(1)).await;
+        assert!(
+            matches!(end, Err(ReadError::FrameDeadline { .. })),
+            "{end:?}"
+        );
+        drip.abort();
     }
 
     #[tokio::test]

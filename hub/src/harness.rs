@@ -20,7 +20,7 @@ pub struct RouterHarness {
 impl RouterHarness {
     /// A sender named `source` and `n` receivers subscribed to `name_glob`.
     pub fn new(source: &str, n: usize, name_glob: &str) -> RouterHarness {
-        let mut router = Router::new("bench".into(), None);
+        let mut router = Router::new("bench".into(), None, Arc::new(crate::HubConfig::default()));
         let mut join = |name: &str| {
             let queue = Arc::new(LinkQueue::new(1 << 20, 1 << 30, Overflow::DropOldest));
             let hello = Hello {

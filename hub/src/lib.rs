@@ -19,7 +19,7 @@ mod router;
 mod status;
 pub mod table;
 
-pub use queue::{Batch, LinkQueue};
+pub use queue::{Batch, Budget, LinkQueue};
 pub use status::{Counters, RateWindow, Rates};
 
 use std::future::Future;
@@ -44,6 +44,18 @@ pub struct HubConfig {
     /// Upper bounds on the queue a client may ask for.
     pub max_queue_frames: u32,
     pub max_queue_bytes: u64,
+    /// Bytes queued for all receivers together; a client's queue request
+    /// is capped by it too.
+    pub queue_budget: usize,
+    /// A frame once begun must be whole within this.
+    pub frame_deadline: Duration,
+    /// Filters one process may hold.
+    pub max_subscriptions: usize,
+    /// Connections open at once, and of them still in the handshake.
+    pub max_connections: usize,
+    pub max_handshakes: usize,
+    /// Who may replay (send under other sources).
+    pub replay: ReplayRule,
     /// Bridge TCP and zenoh both ways (issue 7).
     pub zenoh: Option<bridge::BridgeConfig>,
 }
@@ -57,7 +69,38 @@ impl Default for HubConfig {
             ping_timeout: Duration::from_secs(5),
             max_queue_frames: 1 << 22,
             max_queue_bytes: 1 << 30,
+            queue_budget: 512 << 20,
+            frame_deadline: oberon_client::reader::DEFAULT_FRAME_DEADLINE,
+            max_subscriptions: 1024,
+            max_connections: 4096,
+            max_handshakes: 2048,
+            replay: ReplayRule::Auto,
             zenoh: None,
+        }
+    }
+}
+
+/// Whether the hub grants the replay a client asks for in its hello.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReplayRule {
+    /// `Live` without a token (a loopback hub, as before), `Off` with one.
+    #[default]
+    Auto,
+    /// Replay hellos are refused.
+    Off,
+    /// Granted, but never under the name of a process live on the hub.
+    On,
+    /// Granted, live sources included (`oberon play --force`).
+    Live,
+}
+
+impl ReplayRule {
+    /// The rule in force once `Auto` is resolved against the token.
+    pub fn resolve(self, token: bool) -> ReplayRule {
+        match (self, token) {
+            (ReplayRule::Auto, false) => ReplayRule::Live,
+            (ReplayRule::Auto, true) => ReplayRule::Off,
+            (rule, _) => rule,
         }
     }
 }
@@ -88,7 +131,8 @@ pub struct Hub {
 }
 
 impl Hub {
-    pub async fn bind(config: HubConfig) -> Result<Hub, HubError> {
+    pub async fn bind(mut config: HubConfig) -> Result<Hub, HubError> {
+        config.replay = config.replay.resolve(config.token.is_some());
         let bind_err = |source| HubError::Bind {
             addr: config.listen.clone(),
             source,
@@ -103,6 +147,7 @@ impl Hub {
             });
         }
         let listener = TcpListener::bind(&addrs[..]).await.map_err(bind_err)?;
+
         let local_addr = listener.local_addr().map_err(bind_err)?;
         let zenoh = match &config.zenoh {
             Some(z) => Some(bridge::open(z).await.map_err(HubError::Zenoh)?),
@@ -123,12 +168,14 @@ impl Hub {
     /// Serves until `shutdown` completes; then every link is closed.
     pub async fn run(self, shutdown: impl Future<Output = ()>) {
         let (events_tx, events_rx) = mpsc::channel(1024);
+        let budget = Arc::new(Budget::new(self.config.queue_budget));
         let mut bridge_end = None;
         if let (Some(session), Some(zconfig)) = (self.zenoh, self.config.zenoh.clone()) {
-            let queue = Arc::new(LinkQueue::new(
+            let queue = Arc::new(LinkQueue::with_budget(
                 1 << 20,
-                1 << 30,
+                self.config.queue_budget,
                 oberon_protocol::Overflow::DropOldest,
+                budget.clone(),
             ));
             let (commands_tx, commands_rx) = mpsc::unbounded_channel();
             bridge_end = Some(events::BridgeEnd {
@@ -143,13 +190,24 @@ impl Hub {
                 tracing::error!("{reason}");
             });
         }
-        let router = router::Router::new(self.local_addr.to_string(), bridge_end);
+        let router =
+            router::Router::new(self.local_addr.to_string(), bridge_end, self.config.clone());
+        let gates = Arc::new(link::Gates::default());
         let router = router.run(events_rx, shutdown);
         let accept = async {
             loop {
                 match self.listener.accept().await {
-                    Ok((stream, _)) => {
-                        tokio::spawn(link::serve(stream, self.config.clone(), events_tx.clone()));
+                    Ok((stream, peer)) => {
+                        let Some(pass) = gates.admit(&self.config) else {
+                            link::turn_away(stream, peer, &gates);
+                            continue;
+                        };
+                        let context = link::Context {
+                            config: self.config.clone(),
+                            events: events_tx.clone(),
+                            budget: budget.clone(),
+                        };
+                        tokio::spawn(link::serve(stream, context, pass));
                     }
                     Err(e) => {
                         // Out of descriptors and the like: wait, don't spin.

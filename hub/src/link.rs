@@ -1,24 +1,31 @@
 //! One client connection: handshake, then a reader that batches frames to
-//! the router and a writer that drains the link's queue.
+//! the router and a writer that drains the link's queue. The handshake is
+//! read with a frame limit of a few KiB and bounded fields; the gates bound
+//! how many connections are open and how many are still in the handshake.
 
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use bytes::BytesMut;
 use oberon_client::net::write_all_shared;
 use oberon_client::reader::{FrameReader, ReadError};
-use oberon_protocol::control::{Control, HandshakeError, Hello, HelloReply, RefuseReason};
+use oberon_protocol::control::{
+    Control, HandshakeError, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME, MAX_TOKEN_LEN,
+    MAX_VERSION_LEN,
+};
 use oberon_protocol::frame::Frame;
-use oberon_protocol::names::{is_process_name, HUB_SOURCE};
+use oberon_protocol::names::{is_process_name, printable, HUB_SOURCE, MAX_PROCESS_NAME};
 use tokio::io::AsyncWriteExt;
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
 use tokio::sync::{mpsc, oneshot};
 
 use crate::events::Event;
-use crate::queue::{Batch, LinkQueue};
+use crate::queue::{Batch, Budget, LinkQueue};
 use crate::table::LinkId;
-use crate::HubConfig;
+use crate::{HubConfig, ReplayRule};
 
 /// Frames of at least this size are written straight from their buffer.
 const DIRECT_WRITE: usize = 16 * 1024;
@@ -26,7 +33,82 @@ const DIRECT_WRITE: usize = 16 * 1024;
 const COALESCE: usize = 256 * 1024;
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(5);
 
-pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mpsc::Sender<Event>) {
+/// What every link task shares.
+pub(crate) struct Context {
+    pub config: Arc<HubConfig>,
+    pub events: mpsc::Sender<Event>,
+    pub budget: Arc<Budget>,
+}
+
+/// Counts of open connections and of those still in the handshake.
+#[derive(Debug, Default)]
+pub(crate) struct Gates {
+    open: AtomicUsize,
+    handshaking: AtomicUsize,
+    turned_away: AtomicU64,
+}
+
+impl Gates {
+    /// A pass for one more connection, if the limits allow it.
+    pub(crate) fn admit(self: &Arc<Self>, config: &HubConfig) -> Option<Pass> {
+        if self.open.load(Ordering::Acquire) >= config.max_connections
+            || self.handshaking.load(Ordering::Acquire) >= config.max_handshakes
+        {
+            return None;
+        }
+        self.open.fetch_add(1, Ordering::AcqRel);
+        self.handshaking.fetch_add(1, Ordering::AcqRel);
+        Some(Pass {
+            gates: self.clone(),
+            handshaking: true,
+        })
+    }
+}
+
+/// One admitted connection; gives its places back when dropped.
+pub(crate) struct Pass {
+    gates: Arc<Gates>,
+    handshaking: bool,
+}
+
+impl Pass {
+    fn handshake_done(&mut self) {
+        if std::mem::take(&mut self.handshaking) {
+            self.gates.handshaking.fetch_sub(1, Ordering::AcqRel);
+        }
+    }
+}
+
+impl Drop for Pass {
+    fn drop(&mut self) {
+        self.handshake_done();
+        self.gates.open.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+/// Closes a connection over the limits, telling it why if the socket takes
+/// the refusal at once (never waiting on it).
+pub(crate) fn turn_away(stream: TcpStream, peer: SocketAddr, gates: &Gates) {
+    let n = gates.turned_away.fetch_add(1, Ordering::AcqRel) + 1;
+    if n.is_power_of_two() {
+        tracing::warn!(%peer, "turned away (connection #{n} over the limits): the hub is full");
+    }
+    let mut out = BytesMut::new();
+    let refusal = HelloReply::Refused {
+        reason: RefuseReason::BadHello,
+        message: "the hub has too many connections (or handshakes) open; try later".into(),
+    };
+    if refusal.encode(&mut out).is_ok() {
+        let _ = stream.try_write(&out);
+    }
+}
+
+pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
+    let Context {
+        config,
+        events,
+        budget,
+    } = context;
     let address = stream
         .peer_addr()
         .map(|a| a.to_string())
@@ -35,7 +117,14 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
         tracing::warn!(%address, "cannot set TCP_NODELAY: {e}");
     }
     let (read_half, mut write_half) = stream.into_split();
-    let mut reader = FrameReader::new(read_half, config.max_frame);
+    // The hello is read under its own small limit, so that the buffer
+    // never grows past a few KiB before the peer is known.
+    let mut reader = FrameReader::with_buffer(
+        read_half,
+        BytesMut::with_capacity(MAX_HELLO_FRAME),
+        MAX_HELLO_FRAME,
+    )
+    .with_frame_deadline(config.frame_deadline);
     let hello = match tokio::time::timeout(HANDSHAKE_TIMEOUT, read_hello(&mut reader)).await {
         Ok(Ok(hello)) => hello,
         Ok(Err((reason, message))) => {
@@ -48,14 +137,20 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
         }
     };
     if let Err((reason, message)) = check_hello(&hello, &config) {
-        tracing::warn!(%address, process = %hello.name, "refused: {message}");
+        let process = printable(&hello.name, MAX_PROCESS_NAME);
+        tracing::warn!(%address, %process, "refused: {message}");
         return refuse(&mut write_half, reason, message).await;
     }
     let name = hello.name.clone();
-    let queue = Arc::new(LinkQueue::new(
+    let queue_bytes = hello
+        .queue_bytes
+        .min(config.max_queue_bytes)
+        .min(config.queue_budget as u64);
+    let queue = Arc::new(LinkQueue::with_budget(
         hello.queue_frames.min(config.max_queue_frames) as usize,
-        hello.queue_bytes.min(config.max_queue_bytes) as usize,
+        queue_bytes as usize,
         hello.overflow,
+        budget,
     ));
     let (reply_tx, reply_rx) = oneshot::channel();
     let join = Event::Join {
@@ -75,6 +170,8 @@ pub(crate) async fn serve(stream: TcpStream, config: Arc<HubConfig>, events: mps
         }
         Err(_) => return,
     };
+    pass.handshake_done();
+    reader.set_max_frame(config.max_frame);
     let welcome = HelloReply::Welcome {
         hub_version: env!("CARGO_PKG_VERSION").to_owned(),
         max_frame: config.max_frame as u32,
@@ -148,6 +245,16 @@ async fn read_hello(reader: &mut FrameReader<OwnedReadHalf>) -> Result<Hello, Re
 }
 
 fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refusal> {
+    if hello
+        .token
+        .as_ref()
+        .is_some_and(|t| t.len() > MAX_TOKEN_LEN)
+    {
+        return Err((
+            RefuseReason::BadHello,
+            format!("the token is longer than {MAX_TOKEN_LEN} bytes"),
+        ));
+    }
     if let Some(expected) = &config.token {
         let given = hello.token.as_deref().unwrap_or("");
         if !constant_time_eq(given.as_bytes(), expected.as_bytes()) {
@@ -161,7 +268,25 @@ fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refusal> {
         return Err((
             RefuseReason::BadName,
             format!(
-                "bad process name {:?}: must be [a-z0-9_-]{{1,32}} and not {HUB_SOURCE:?}",
+                "bad process name \"{}\": must be [a-z0-9_-]{{1,32}} and not {HUB_SOURCE:?}",
+                printable(&hello.name, MAX_PROCESS_NAME + 8)
+            ),
+        ));
+    }
+    if hello.version.len() > MAX_VERSION_LEN || hello.version.chars().any(char::is_control) {
+        return Err((
+            RefuseReason::BadHello,
+            format!(
+                "{}: the version string must be at most {MAX_VERSION_LEN} bytes without control characters",
+                hello.name
+            ),
+        ));
+    }
+    if hello.replay && config.replay == ReplayRule::Off {
+        return Err((
+            RefuseReason::AuthFailed,
+            format!(
+                "{}: this hub does not grant replay (start it with --replay on, or --replay live)",
                 hello.name
             ),
         ));
@@ -212,6 +337,7 @@ async fn read_loop(
                     false,
                 )
             }
+            Err(e @ ReadError::FrameDeadline { .. }) => return (e.to_string(), true),
             Err(e) => return (e.to_string(), false),
         }
     }

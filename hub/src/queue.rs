@@ -7,10 +7,13 @@
 //! writer task on the latency path. Whatever the socket does not take is
 //! the writer's; a frame cut short waits in `partial`, which is never
 //! dropped: it is the tail of a frame already begun on the wire.
+//!
+//! Every queue draws on one [`Budget`] shared by all receivers: a frame
+//! that the budget cannot hold is an overflow like a full queue's.
 
 use std::collections::VecDeque;
 use std::io::IoSlice;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use bytes::Bytes;
@@ -28,6 +31,52 @@ struct State {
     writing: bool,
     partial: Option<Bytes>,
     flush_pending: bool,
+    /// Bytes the writer took and has not yet reported written.
+    in_flight: usize,
+}
+
+/// Bytes queued across all receivers, against one limit.
+#[derive(Debug)]
+pub struct Budget {
+    limit: usize,
+    used: AtomicUsize,
+}
+
+impl Budget {
+    pub fn new(limit: usize) -> Budget {
+        Budget {
+            limit,
+            used: AtomicUsize::new(0),
+        }
+    }
+
+    pub fn unlimited() -> Budget {
+        Budget::new(usize::MAX)
+    }
+
+    /// Takes `n` bytes if they fit.
+    fn try_take(&self, n: usize) -> bool {
+        self.used
+            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |used| {
+                used.checked_add(n).filter(|&u| u <= self.limit)
+            })
+            .is_ok()
+    }
+
+    fn release(&self, n: usize) {
+        if n > 0 {
+            self.used.fetch_sub(n, Ordering::AcqRel);
+        }
+    }
+
+    /// Bytes held now.
+    pub fn used(&self) -> usize {
+        self.used.load(Ordering::Acquire)
+    }
+
+    pub fn limit(&self) -> usize {
+        self.limit
+    }
 }
 
 #[derive(Debug)]
@@ -38,6 +87,7 @@ pub struct LinkQueue {
     max_bytes: usize,
     overflow: Overflow,
     dropped_total: AtomicU64,
+    budget: Arc<Budget>,
 }
 
 /// What the writer takes in one go.
@@ -60,6 +110,21 @@ pub struct Batch {
 
 impl LinkQueue {
     pub fn new(max_frames: usize, max_bytes: usize, overflow: Overflow) -> LinkQueue {
+        LinkQueue::with_budget(
+            max_frames,
+            max_bytes,
+            overflow,
+            Arc::new(Budget::unlimited()),
+        )
+    }
+
+    /// A queue whose bytes also count against the shared `budget`.
+    pub fn with_budget(
+        max_frames: usize,
+        max_bytes: usize,
+        overflow: Overflow,
+        budget: Arc<Budget>,
+    ) -> LinkQueue {
         LinkQueue {
             state: Mutex::new(State::default()),
             ready: Notify::new(),
@@ -67,6 +132,7 @@ impl LinkQueue {
             max_bytes: max_bytes.max(1),
             overflow,
             dropped_total: AtomicU64::new(0),
+            budget,
         }
     }
 
@@ -84,26 +150,34 @@ impl LinkQueue {
         }
         let mut dropped = 0;
         let len = frame.len();
-        match self.overflow {
+        let mut reserved = self.budget.try_take(len);
+        let full = |state: &State| {
+            state.frames.len() >= self.max_frames || state.bytes + len > self.max_bytes
+        };
+        let keep = match self.overflow {
             Overflow::DropOldest => {
-                while !state.frames.is_empty()
-                    && (state.frames.len() >= self.max_frames || state.bytes + len > self.max_bytes)
-                {
+                while !state.frames.is_empty() && (!reserved || full(&state)) {
                     if let Some(old) = state.frames.pop_front() {
                         state.bytes -= old.len();
+                        self.budget.release(old.len());
                         dropped += 1;
                     }
+                    if !reserved {
+                        reserved = self.budget.try_take(len);
+                    }
                 }
+                reserved
             }
-            Overflow::DropNewest => {
-                if state.frames.len() >= self.max_frames || state.bytes + len > self.max_bytes {
-                    dropped = 1;
-                }
-            }
-        }
-        if dropped == 0 || self.overflow == Overflow::DropOldest {
+            Overflow::DropNewest => reserved && !full(&state),
+        };
+        if keep {
             state.bytes += len;
             state.frames.push_back(frame);
+        } else {
+            if reserved {
+                self.budget.release(len);
+            }
+            dropped += 1;
         }
         state.dropped_unreported += dropped;
         let schedule_flush =
@@ -153,6 +227,7 @@ impl LinkQueue {
                         break;
                     };
                     state.bytes -= front.len();
+                    self.budget.release(front.len());
                     if front.len() <= written {
                         written -= front.len();
                     } else {
@@ -180,7 +255,7 @@ impl LinkQueue {
                     || state.partial.is_some()
                 {
                     std::mem::swap(&mut state.frames, &mut batch.frames);
-                    state.bytes = 0;
+                    state.in_flight += std::mem::take(&mut state.bytes);
                     batch.partial = state.partial.take();
                     batch.dropped = std::mem::take(&mut state.dropped_unreported);
                     state.writing = true;
@@ -201,7 +276,9 @@ impl LinkQueue {
 
     /// The writer put its batch on the wire.
     pub fn written(&self) {
-        self.lock().writing = false;
+        let mut state = self.lock();
+        state.writing = false;
+        self.budget.release(std::mem::take(&mut state.in_flight));
     }
 
     /// Closes the queue; the writer drains what is queued, then ends.
@@ -211,6 +288,11 @@ impl LinkQueue {
             state.closed = Some(reason.to_owned());
         }
         state.socket = None;
+        // The memory goes back now, not when the last handle drops.
+        self.budget
+            .release(std::mem::take(&mut state.bytes) + std::mem::take(&mut state.in_flight));
+        state.frames = VecDeque::new();
+        state.partial = None;
         drop(state);
         self.ready.notify_one();
     }
@@ -229,6 +311,13 @@ impl LinkQueue {
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+}
+
+impl Drop for LinkQueue {
+    fn drop(&mut self) {
+        let state = self.lock();
+        self.budget.release(state.bytes + state.in_flight);
     }
 }
 
@@ -256,6 +345,24 @@ mod tests {
         assert_eq!(q.push(Bytes::from(vec![0; 6])).dropped, 0);
         assert_eq!(q.push(Bytes::from(vec![1; 6])).dropped, 1);
         assert_eq!(q.len(), 1);
+    }
+
+    #[test]
+    fn the_shared_budget_bounds_all_queues_and_comes_back_on_close() {
+        let budget = Arc::new(Budget::new(10));
+        let a = LinkQueue::with_budget(100, 100, Overflow::DropOldest, budget.clone());
+        let b = LinkQueue::with_budget(100, 100, Overflow::DropNewest, budget.clone());
+        assert_eq!(a.push(Bytes::from(vec![0; 6])).dropped, 0);
+        assert_eq!(b.push(Bytes::from(vec![1; 6])).dropped, 1, "over budget");
+        assert_eq!(
+            a.push(Bytes::from(vec![2; 6])).dropped,
+            1,
+            "oldest made room"
+        );
+        assert_eq!(budget.used(), 6);
+        a.close("gone");
+        assert_eq!(budget.used(), 0);
+        assert_eq!(b.push(Bytes::from(vec![3; 6])).dropped, 0);
     }
 
     fn futures_lite_block_on<F: std::future::Future>(f: F) -> F::Output {

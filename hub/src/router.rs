@@ -21,8 +21,9 @@ use tokio::sync::mpsc;
 use crate::events::{BridgeCommand, BridgeEnd, Event, BRIDGE_LINK};
 use crate::fasthash::FastMap;
 use crate::queue::LinkQueue;
-use crate::status::{Counters, RateWindow};
+use crate::status::{Counters, RateWindow, StatusBudget};
 use crate::table::{Filter, LinkId, RoutingTable};
+use crate::{HubConfig, ReplayRule};
 
 #[derive(Debug)]
 struct LinkState {
@@ -34,6 +35,8 @@ struct LinkState {
     queue: Arc<LinkQueue>,
     counters: Counters,
     window: RateWindow,
+    /// Subscriptions refused for the per-process limit.
+    refused_subscriptions: u64,
 }
 
 const INCIDENTS_KEPT: usize = 16;
@@ -57,6 +60,7 @@ pub(crate) struct Router {
     bridge: Option<mpsc::UnboundedSender<BridgeCommand>>,
     /// Processes on the zenoh side: name -> since.
     remote: FastMap<String, u64>,
+    config: Arc<HubConfig>,
 }
 
 /// Queues `frame` for link `to` and counts it (a free function so that the
@@ -77,7 +81,7 @@ fn deliver(
 }
 
 impl Router {
-    pub(crate) fn new(listen: String, bridge: Option<BridgeEnd>) -> Router {
+    pub(crate) fn new(listen: String, bridge: Option<BridgeEnd>, config: Arc<HubConfig>) -> Router {
         let mut router = Router {
             links: FastMap::default(),
             by_name: FastMap::default(),
@@ -92,6 +96,7 @@ impl Router {
             touched: Vec::new(),
             bridge: None,
             remote: FastMap::default(),
+            config,
         };
         if let Some(end) = bridge {
             // The bridge is a link that may carry any source but is no process.
@@ -106,6 +111,7 @@ impl Router {
                     queue: end.queue,
                     counters: Counters::default(),
                     window: RateWindow::starting(Instant::now()),
+                    refused_subscriptions: 0,
                 },
             );
             router.bridge = Some(end.commands);
@@ -270,6 +276,7 @@ impl Router {
                 queue,
                 counters: Counters::default(),
                 window: RateWindow::starting(Instant::now()),
+                refused_subscriptions: 0,
             },
         );
         self.publish(&HUB_PROCESS_JOINED, None, &joined);
@@ -286,15 +293,7 @@ impl Router {
         state.queue.close(reason);
         if incident {
             tracing::warn!(process = %state.name, address = %state.address, "link closed: {reason}");
-            if self.incidents.len() == INCIDENTS_KEPT {
-                self.incidents.pop_front();
-            }
-            self.incidents.push_back(LinkIncident {
-                at: now_ns(),
-                process: state.name.clone(),
-                address: state.address.clone(),
-                reason: reason.to_owned(),
-            });
+            self.incident(&state.name, &state.address, reason);
         } else {
             tracing::info!(process = %state.name, address = %state.address, "left: {reason}");
         }
@@ -304,6 +303,18 @@ impl Router {
             reason: reason.to_owned(),
         };
         self.publish(&HUB_PROCESS_LEFT, None, &left);
+    }
+
+    fn incident(&mut self, process: &str, address: &str, reason: &str) {
+        if self.incidents.len() == INCIDENTS_KEPT {
+            self.incidents.pop_front();
+        }
+        self.incidents.push_back(LinkIncident {
+            at: now_ns(),
+            process: process.to_owned(),
+            address: address.to_owned(),
+            reason: reason.to_owned(),
+        });
     }
 
     fn flush_touched(&mut self) {
@@ -364,6 +375,17 @@ impl Router {
             let dest = header.dest.unwrap_or("*").to_owned();
             return self.delivery_error(from, header.seq, &dest, reason);
         }
+        if header.source != sender.name
+            && self.config.replay != ReplayRule::Live
+            && (self.by_name.contains_key(header.source) || self.remote.contains_key(header.source))
+        {
+            let reason = format!(
+                "{} may not replay {} as {:?}: {:?} is live on this hub (start the hub with --replay live to allow it)",
+                sender.name, header.name, header.source, header.source
+            );
+            let dest = header.dest.unwrap_or("*").to_owned();
+            return self.delivery_error(from, header.seq, &dest, reason);
+        }
         self.frames_routed += 1;
         // Frames from zenoh are delivered here and never sent back to it.
         let from_zenoh = from == BRIDGE_LINK;
@@ -406,6 +428,11 @@ impl Router {
                     let reason = format!("bad filter {name:?} from {source:?}");
                     return self.delivery_error(from, 0, HUB_SOURCE, reason);
                 }
+                let held = self.table.filters(from);
+                let limit = self.config.max_subscriptions;
+                if held.len() >= limit && !held.iter().any(|f| f.id == id) {
+                    return self.refuse_subscription(from, &name, &source);
+                }
                 self.table.subscribe(from, Filter { id, name, source });
             }
             Control::Unsubscribe { id } => self.table.unsubscribe(from, id),
@@ -422,6 +449,26 @@ impl Router {
                 self.close_link(from, &reason, true);
             }
         }
+    }
+
+    /// Refuses a filter over the per-process limit: a delivery error each
+    /// time, a count in the status, an incident the first time.
+    fn refuse_subscription(&mut self, from: LinkId, name: &str, source: &str) {
+        let limit = self.config.max_subscriptions;
+        let Some(link) = self.links.get_mut(&from) else {
+            return;
+        };
+        link.refused_subscriptions += 1;
+        let first = link.refused_subscriptions == 1;
+        let (process, address) = (link.name.clone(), link.address.clone());
+        let reason = format!(
+            "subscription {name}@{source} refused: {process} already holds the limit of {limit} filters"
+        );
+        if first {
+            tracing::warn!(%process, %address, "{reason}");
+            self.incident(&process, &address, &reason);
+        }
+        self.delivery_error(from, 0, HUB_SOURCE, reason);
     }
 
     /// Publishes a hub event as source `commhub`.
@@ -469,60 +516,100 @@ impl Router {
         self.publish(&HUB_STATUS, None, &status);
     }
 
+    /// The status, sized to fit in one frame whatever the processes hold:
+    /// long subscription lists and, past the budget, whole rows are cut,
+    /// and a marker entry says how many were left out.
     fn status(&self) -> HubStatus {
-        let mut processes: Vec<ProcessStatus> = self
-            .links
-            .iter()
-            .filter(|(&id, _)| id != BRIDGE_LINK)
-            .map(|(&id, link)| {
-                let r1 = link.window.rates(1);
-                let r10 = link.window.rates(10);
-                ProcessStatus {
-                    name: link.name.clone(),
-                    address: link.address.clone(),
-                    version: link.version.clone(),
-                    since: link.since,
-                    replay: link.replay,
-                    msgs_in_per_s: r1.msgs_in,
-                    msgs_out_per_s: r1.msgs_out,
-                    bytes_in_per_s: r1.bytes_in,
-                    bytes_out_per_s: r1.bytes_out,
-                    msgs_in_per_s_10s: r10.msgs_in,
-                    msgs_out_per_s_10s: r10.msgs_out,
-                    bytes_in_per_s_10s: r10.bytes_in,
-                    bytes_out_per_s_10s: r10.bytes_out,
-                    msgs_in: link.counters.msgs_in,
-                    msgs_out: link.counters.msgs_out,
-                    drops: link.queue.dropped_total(),
-                    queued_frames: link.queue.len() as u64,
-                    subscriptions: self
-                        .table
-                        .filters(id)
-                        .iter()
-                        .map(|f| SubscriptionInfo {
-                            id: f.id,
-                            name: f.name.clone(),
-                            source: f.source.clone(),
-                        })
-                        .collect(),
-                }
-            })
-            .collect();
-        processes.extend(self.remote.iter().map(|(name, &since)| ProcessStatus {
-            name: name.clone(),
-            address: "zenoh".into(),
-            since,
-            ..ProcessStatus::default()
-        }));
-        processes.sort_by(|a, b| a.name.cmp(&b.name));
-        HubStatus {
+        let mut status = HubStatus {
             hub_version: env!("CARGO_PKG_VERSION").to_owned(),
             listen: self.listen.clone(),
             started: self.started,
             now: now_ns(),
-            processes,
+            processes: Vec::new(),
             frames_routed: self.frames_routed,
             recent_incidents: self.incidents.iter().cloned().collect(),
+        };
+        let mut budget = StatusBudget::new(self.config.max_frame, &status);
+        let mut ids: Vec<(&str, LinkId)> = self
+            .links
+            .iter()
+            .filter(|(&id, _)| id != BRIDGE_LINK)
+            .map(|(&id, link)| (link.name.as_str(), id))
+            .collect();
+        ids.sort_unstable();
+        let mut omitted = 0usize;
+        for (_, id) in ids {
+            let link = &self.links[&id];
+            let r1 = link.window.rates(1);
+            let r10 = link.window.rates(10);
+            let mut row = ProcessStatus {
+                name: link.name.clone(),
+                address: link.address.clone(),
+                version: link.version.clone(),
+                since: link.since,
+                replay: link.replay,
+                msgs_in_per_s: r1.msgs_in,
+                msgs_out_per_s: r1.msgs_out,
+                bytes_in_per_s: r1.bytes_in,
+                bytes_out_per_s: r1.bytes_out,
+                msgs_in_per_s_10s: r10.msgs_in,
+                msgs_out_per_s_10s: r10.msgs_out,
+                bytes_in_per_s_10s: r10.bytes_in,
+                bytes_out_per_s_10s: r10.bytes_out,
+                msgs_in: link.counters.msgs_in,
+                msgs_out: link.counters.msgs_out,
+                drops: link.queue.dropped_total(),
+                queued_frames: link.queue.len() as u64,
+                subscriptions: Vec::new(),
+            };
+            if !budget.take_row(&row) {
+                omitted += 1;
+                continue;
+            }
+            let filters = self.table.filters(id);
+            for f in filters {
+                let info = SubscriptionInfo {
+                    id: f.id,
+                    name: f.name.clone(),
+                    source: f.source.clone(),
+                };
+                if row.subscriptions.len() == StatusBudget::SUBSCRIPTIONS_SHOWN
+                    || !budget.take_subscription(&info)
+                {
+                    break;
+                }
+                row.subscriptions.push(info);
+            }
+            // Room for these markers was taken with the row.
+            let left_out = filters.len() - row.subscriptions.len();
+            if left_out > 0 {
+                row.subscriptions
+                    .push(StatusBudget::more_subscriptions(left_out));
+            }
+            if link.refused_subscriptions > 0 {
+                row.subscriptions.push(StatusBudget::refused_subscriptions(
+                    link.refused_subscriptions,
+                ));
+            }
+            status.processes.push(row);
         }
+        for (name, &since) in &self.remote {
+            let row = ProcessStatus {
+                name: name.clone(),
+                address: "zenoh".into(),
+                since,
+                ..ProcessStatus::default()
+            };
+            if budget.take_row(&row) {
+                status.processes.push(row);
+            } else {
+                omitted += 1;
+            }
+        }
+        status.processes.sort_by(|a, b| a.name.cmp(&b.name));
+        if omitted > 0 {
+            status.processes.push(StatusBudget::more_processes(omitted));
+        }
+        status
     }
 }

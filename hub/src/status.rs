@@ -1,7 +1,116 @@
-//! Per-link traffic counters and their 1 s and 10 s rate windows.
+//! Per-link traffic counters and their 1 s and 10 s rate windows, and the
+//! byte budget that keeps a HUB_STATUS inside one frame.
 
 use std::collections::VecDeque;
 use std::time::Instant;
+
+use oberon_protocol::payloads::{HubStatus, LinkIncident, ProcessStatus, SubscriptionInfo};
+
+/// Bytes a string takes in the fixed-int layout (u64 length, then bytes).
+fn string(s: &str) -> usize {
+    8 + s.len()
+}
+
+/// Header, frame prefix and rounding: kept free in every status frame.
+const FRAME_MARGIN: usize = 1024;
+/// A marker's text is short; this bounds its encoding.
+const MARKER: usize = 4 + 8 + 8 + 8 + 48;
+
+/// Counts the encoded size of a HUB_STATUS as it is built, so that it never
+/// exceeds the frame limit: rows and subscriptions are taken while they
+/// fit, and what is left out is said by a marker entry (name `...`).
+#[derive(Debug)]
+pub struct StatusBudget {
+    left: usize,
+}
+
+impl StatusBudget {
+    /// Subscriptions listed per process at most; the rest are counted.
+    pub const SUBSCRIPTIONS_SHOWN: usize = 64;
+
+    /// A budget for `base` (a status without processes) in `max_frame`,
+    /// with room kept for the "more processes" marker.
+    pub fn new(max_frame: usize, base: &HubStatus) -> StatusBudget {
+        let incidents: usize = base.recent_incidents.iter().map(incident).sum();
+        let fixed = string(&base.hub_version) + string(&base.listen) + 8 * 5 + incidents;
+        StatusBudget {
+            left: max_frame.saturating_sub(FRAME_MARGIN + fixed + row(&marker_row())),
+        }
+    }
+
+    fn take(&mut self, n: usize) -> bool {
+        match self.left.checked_sub(n) {
+            Some(left) => {
+                self.left = left;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Takes room for a row without subscriptions, and for its two markers.
+    pub fn take_row(&mut self, r: &ProcessStatus) -> bool {
+        self.take(row(r) + 2 * MARKER)
+    }
+
+    pub fn take_subscription(&mut self, s: &SubscriptionInfo) -> bool {
+        self.take(subscription(s))
+    }
+
+    /// The entry that stands for `n` subscriptions not listed.
+    pub fn more_subscriptions(n: usize) -> SubscriptionInfo {
+        SubscriptionInfo {
+            id: u32::MAX,
+            name: "...".into(),
+            source: format!("{n} more not listed"),
+        }
+    }
+
+    /// The entry that counts subscriptions refused for the limit.
+    pub fn refused_subscriptions(n: u64) -> SubscriptionInfo {
+        SubscriptionInfo {
+            id: u32::MAX,
+            name: "...".into(),
+            source: format!("{n} refused (limit)"),
+        }
+    }
+
+    /// The row that stands for `n` processes not listed.
+    pub fn more_processes(n: usize) -> ProcessStatus {
+        ProcessStatus {
+            address: format!("{n} more processes not listed"),
+            ..marker_row()
+        }
+    }
+}
+
+fn marker_row() -> ProcessStatus {
+    ProcessStatus {
+        name: "...".into(),
+        address: "x".repeat(48),
+        ..ProcessStatus::default()
+    }
+}
+
+fn row(r: &ProcessStatus) -> usize {
+    string(&r.name)
+        + string(&r.address)
+        + string(&r.version)
+        + 8
+        + 1
+        + 8 * 8
+        + 8 * 4
+        + 8
+        + r.subscriptions.iter().map(subscription).sum::<usize>()
+}
+
+fn subscription(s: &SubscriptionInfo) -> usize {
+    4 + string(&s.name) + string(&s.source)
+}
+
+fn incident(i: &LinkIncident) -> usize {
+    8 + string(&i.process) + string(&i.address) + string(&i.reason)
+}
 
 /// Monotonic totals for one link.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -73,6 +182,39 @@ impl RateWindow {
 mod tests {
     use super::*;
     use std::time::Duration;
+
+    #[test]
+    fn the_budget_counts_exactly_what_the_codec_writes() {
+        let mut status = HubStatus {
+            hub_version: "1.2.3".into(),
+            listen: "127.0.0.1:7500".into(),
+            recent_incidents: vec![LinkIncident {
+                process: "p".into(),
+                reason: "why".into(),
+                ..LinkIncident::default()
+            }],
+            ..HubStatus::default()
+        };
+        let base = oberon_protocol::codec::encode_to_vec(&status, "t")
+            .expect("enc")
+            .len();
+        let mut b = StatusBudget::new(1 << 20, &status);
+        let start = b.left;
+        let mut r = ProcessStatus {
+            name: "sampler".into(),
+            address: "127.0.0.1:1".into(),
+            version: "0.1".into(),
+            ..ProcessStatus::default()
+        };
+        r.subscriptions.push(StatusBudget::more_subscriptions(7));
+        assert!(b.take(row(&r)));
+        status.processes.push(r);
+        let full = oberon_protocol::codec::encode_to_vec(&status, "t")
+            .expect("enc")
+            .len();
+        assert_eq!(start - b.left, full - base);
+        assert!(MARKER >= subscription(&StatusBudget::refused_subscriptions(u64::MAX)));
+    }
 
     #[test]
     fn one_and_ten_second_rates() {

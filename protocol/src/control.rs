@@ -11,6 +11,13 @@ pub const MAGIC: [u8; 4] = *b"OBRN";
 /// The protocol this build speaks: 2 since the fixed-int layout
 /// (`codec`); a peer of another version is refused at the handshake.
 pub const PROTOCOL_VERSION: u16 = 2;
+/// Largest handshake frame the hub reads: far below the data frame limit,
+/// so a peer that has not yet authenticated cannot make it hold memory.
+pub const MAX_HELLO_FRAME: usize = 4096;
+/// Longest software version string in a `Hello`.
+pub const MAX_VERSION_LEN: usize = 64;
+/// Longest token in a `Hello`.
+pub const MAX_TOKEN_LEN: usize = 256;
 
 /// What the hub does when a receiver's queue is full.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

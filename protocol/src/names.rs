@@ -42,9 +42,35 @@ pub const fn is_process_name(name: &str) -> bool {
     true
 }
 
+/// `text` fit for a log line or a terminal: control characters and
+/// quotes escaped, cut to `max` characters (a peer's name, version or
+/// reason cannot forge a line or drive the terminal).
+pub fn printable(text: &str, max: usize) -> String {
+    let mut out = String::new();
+    for (i, c) in text.chars().enumerate() {
+        if i == max {
+            out.push_str("...");
+            break;
+        }
+        if c.is_control() || c == '\\' || c == '"' {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn printable_escapes_control_characters() {
+        assert_eq!(printable("a\nb\x1b]0;x\x07", 64), "a\\nb\\u{1b}]0;x\\u{7}");
+        assert_eq!(printable("abcdef", 3), "abc...");
+        assert_eq!(printable("sampler", 32), "sampler");
+    }
 
     #[test]
     fn message_names() {

@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_hub::bridge::BridgeConfig;
-use oberon_hub::{Hub, HubConfig};
+use oberon_hub::{Hub, HubConfig, ReplayRule};
 
 #[derive(Debug, Args)]
 pub struct HubArgs {
@@ -25,6 +25,27 @@ pub struct HubArgs {
     /// the hub pings every second).
     #[arg(long, default_value_t = 5.0)]
     pub ping_timeout: f64,
+    /// Bytes queued for all receivers together (a client's queue request
+    /// is capped by it too).
+    #[arg(long, default_value_t = HubConfig::default().queue_budget)]
+    pub queue_budget: usize,
+    /// Seconds a frame may take from its first byte to its last.
+    #[arg(long, default_value_t = HubConfig::default().frame_deadline.as_secs_f64())]
+    pub frame_deadline: f64,
+    /// Subscription filters one process may hold.
+    #[arg(long, default_value_t = HubConfig::default().max_subscriptions)]
+    pub max_subscriptions: usize,
+    /// Connections open at once.
+    #[arg(long, default_value_t = HubConfig::default().max_connections)]
+    pub max_connections: usize,
+    /// Connections still in the handshake at once.
+    #[arg(long, default_value_t = HubConfig::default().max_handshakes)]
+    pub max_handshakes: usize,
+    /// Who may replay (send under other processes' names): `off`; `on`
+    /// (never under a process live on this hub); `live` (live ones too).
+    /// Default: `live` without a token, `off` with one.
+    #[arg(long, value_parser = parse_replay)]
+    pub replay: Option<ReplayRule>,
     /// Bridge TCP and zenoh both ways.
     #[arg(long)]
     pub zenoh: bool,
@@ -111,6 +132,15 @@ impl ZenohSecurityArgs {
     }
 }
 
+fn parse_replay(text: &str) -> Result<ReplayRule, String> {
+    match text {
+        "off" => Ok(ReplayRule::Off),
+        "on" => Ok(ReplayRule::On),
+        "live" => Ok(ReplayRule::Live),
+        other => Err(format!("{other:?} is not off, on or live")),
+    }
+}
+
 pub fn run(args: HubArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("commhub");
     // The hub pings every second; a link needs a second chance to answer.
@@ -119,11 +149,34 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
         "commhub: --ping-timeout must be at least 2 seconds (twice the ping interval), not {}",
         args.ping_timeout
     );
+    let frame_deadline = Duration::try_from_secs_f64(args.frame_deadline)
+        .ok()
+        .filter(|d| !d.is_zero() && *d <= Duration::from_secs(3600))
+        .with_context(|| {
+            format!(
+                "commhub: --frame-deadline must be more than 0 and at most 3600 seconds, not {}",
+                args.frame_deadline
+            )
+        })?;
+    for (flag, value) in [
+        ("--queue-budget", args.queue_budget),
+        ("--max-subscriptions", args.max_subscriptions),
+        ("--max-connections", args.max_connections),
+        ("--max-handshakes", args.max_handshakes),
+    ] {
+        anyhow::ensure!(value > 0, "commhub: {flag} must be at least 1, not 0");
+    }
     let config = HubConfig {
         listen: args.listen.clone(),
         token: super::read_token(args.token_file.as_ref())?,
         max_frame: args.max_frame,
         ping_timeout: Duration::from_secs_f64(args.ping_timeout),
+        queue_budget: args.queue_budget,
+        frame_deadline,
+        max_subscriptions: args.max_subscriptions,
+        max_connections: args.max_connections,
+        max_handshakes: args.max_handshakes,
+        replay: args.replay.unwrap_or_default(),
         zenoh: args.zenoh.then(|| BridgeConfig {
             mode: args.zenoh_mode.clone(),
             connect: args.zenoh_connect.clone(),

@@ -34,10 +34,12 @@ pub fn run(args: StatusArgs) -> anyhow::Result<()> {
         return crate::runtime::block_on(watch::run(opts, name))?;
     }
     let opts = args.client.options(&name)?.reconnect(false);
-    let status = crate::runtime::block_on(fetch(opts))??;
+    let mut status = crate::runtime::block_on(fetch(opts))??;
     if args.json {
+        // JSON escapes control characters itself.
         println!("{}", serde_json::to_string_pretty(&json(&status, &name))?);
     } else {
+        view_state::sanitise(&mut status);
         print!("{}", table(&status, &name));
     }
     Ok(())

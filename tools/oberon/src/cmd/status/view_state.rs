@@ -4,10 +4,36 @@
 
 use std::collections::VecDeque;
 
+use oberon_protocol::names::printable;
 use oberon_protocol::payloads::HubStatus;
 
 /// Join, leave and connection events kept for the view.
 const EVENTS_KEPT: usize = 200;
+/// Longest event line shown.
+const EVENT_CHARS: usize = 512;
+/// Longest field of a status shown.
+const FIELD_CHARS: usize = 128;
+
+/// Escapes every text a peer put in `status` (see [`printable`]).
+pub fn sanitise(status: &mut HubStatus) {
+    let clean = |s: &mut String| *s = printable(s, FIELD_CHARS);
+    clean(&mut status.hub_version);
+    clean(&mut status.listen);
+    for p in &mut status.processes {
+        clean(&mut p.name);
+        clean(&mut p.address);
+        clean(&mut p.version);
+        for f in &mut p.subscriptions {
+            clean(&mut f.name);
+            clean(&mut f.source);
+        }
+    }
+    for i in &mut status.recent_incidents {
+        clean(&mut i.process);
+        clean(&mut i.address);
+        clean(&mut i.reason);
+    }
+}
 
 /// What the view shows: the hub's latest status and what happened lately.
 #[derive(Debug, Default)]
@@ -29,7 +55,10 @@ impl WatchState {
         if self.events.len() == EVENTS_KEPT {
             self.events.pop_front();
         }
-        self.events.push_back((clock_now(), text));
+        // Peers' names, versions and reasons are in it: escaped, so that
+        // none can forge a line or drive the terminal.
+        self.events
+            .push_back((clock_now(), printable(&text, EVENT_CHARS)));
         self.events_seen += 1;
     }
 }

@@ -7,7 +7,7 @@ use std::time::Duration;
 use oberon_client::{Comms, CommsEvent, Options};
 use oberon_protocol::payloads::{HUB_PROCESS_JOINED, HUB_PROCESS_LEFT, HUB_STATUS};
 
-use super::view_state::WatchState;
+use super::view_state::{sanitise, WatchState};
 
 pub async fn run(opts: Options, me: String) -> anyhow::Result<()> {
     let hub = opts.hub.clone();
@@ -56,7 +56,8 @@ pub async fn run(opts: Options, me: String) -> anyhow::Result<()> {
                 }
             }
             Some(msg) = statuses.recv() => match msg {
-                Ok(msg) => {
+                Ok(mut msg) => {
+                    sanitise(&mut msg.value);
                     state.status = Some(msg.value);
                     state.statuses_seen += 1;
                     dirty = true;
