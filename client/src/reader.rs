@@ -17,6 +17,8 @@ use tokio::io::{AsyncRead, AsyncReadExt};
 /// Bytes the buffer keeps free before a read; reads are at least this big.
 const READ_CHUNK: usize = 64 * 1024;
 const MIN_FREE: usize = 4096;
+/// Frames up to this size get their whole room when their length is read.
+const RESERVE_WHOLE: usize = 1 << 20;
 /// How long a frame may take from its first byte to its last by default:
 /// 16 MiB at 2 MB/s; a peer that drips a frame slower is cut off.
 pub const DEFAULT_FRAME_DEADLINE: Duration = Duration::from_secs(10);
@@ -90,6 +92,14 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
 
     /// A whole frame already buffered, if there is one.
     pub fn next_buffered(&mut self) -> Result<Option<Frame>, FrameError> {
+        if self
+            .pending_len()
+            .is_some_and(|total| self.buf.len() < total)
+        {
+            // Not whole yet (and not oversize): leave the buffer's growth
+            // to `fill`, which follows the bytes that actually arrive.
+            return Ok(None);
+        }
         let frame = split_frame(&mut self.buf, self.max_frame)?;
         if frame.is_some() {
             // What follows the frame arrived with it: its clock starts now.
@@ -98,14 +108,34 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
         Ok(frame)
     }
 
+    /// The whole wire length of the frame begun in the buffer, when its
+    /// length prefix is in and within the maximum.
+    fn pending_len(&self) -> Option<usize> {
+        let prefix: [u8; 4] = self.buf.get(..4)?.try_into().ok()?;
+        let len = u32::from_le_bytes(prefix) as usize;
+        (len <= self.max_frame).then_some(4 + len)
+    }
+
+    /// Room for the next read. A frame up to `RESERVE_WHOLE` is given its
+    /// room at once; a bigger one grows with what has arrived (doubling),
+    /// so a peer must send bytes to make the buffer hold them.
+    fn make_room(&mut self) {
+        if self.buf.capacity() - self.buf.len() >= MIN_FREE {
+            return;
+        }
+        let len = self.buf.len();
+        let want = match self.pending_len() {
+            Some(total) if total <= RESERVE_WHOLE => total.saturating_sub(len),
+            Some(total) => total.saturating_sub(len).min(len.max(READ_CHUNK)),
+            None => READ_CHUNK.min(self.max_frame),
+        };
+        self.buf.reserve(want.max(MIN_FREE));
+    }
+
     /// Reads what has arrived, waiting at most `idle` for it, and never
     /// past the deadline of a frame already begun.
     pub async fn fill(&mut self, idle: Duration) -> Result<(), ReadError> {
-        if self.buf.capacity() - self.buf.len() < MIN_FREE {
-            // Never more than a frame's worth ahead of the length check.
-            self.buf
-                .reserve(READ_CHUNK.min(self.max_frame.max(MIN_FREE)));
-        }
+        self.make_room();
         let mut wait = idle;
         let mut by_deadline = false;
         if let Some(begun) = self.begun {
@@ -206,6 +236,19 @@ mod tests {
             "{end:?}"
         );
         drip.abort();
+    }
+
+    #[tokio::test]
+    async fn a_promised_length_does_not_grow_the_buffer_before_the_bytes_come() {
+        let mut bytes = (16u32 << 20).to_le_bytes().to_vec();
+        bytes.extend_from_slice(&[0; 100]);
+        let mut reader = FrameReader::new(&bytes[..], 32 << 20);
+        let end = reader.read_frame(Duration::from_secs(1)).await;
+        assert!(
+            matches!(end, Err(ReadError::ClosedInFrame { buffered: 104 })),
+            "{end:?}"
+        );
+        assert!(reader.buf.capacity() < 1 << 20, "{}", reader.buf.capacity());
     }
 
     #[tokio::test]
