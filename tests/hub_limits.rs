@@ -583,8 +583,10 @@ async fn a_replaying_client_may_not_publish_as_a_live_process_unless_the_hub_all
     let player = Comms::connect(hub.opts("player").replay(true))
         .await
         .expect("replay granted");
-    let refused = forge(&player, &mut sub, "pid", 7).await.unwrap_err();
-    assert!(refused.contains("live"), "{refused}");
+    match forge(&player, &mut sub, "pid", 7).await {
+        Err(reason) => assert!(reason.contains("live"), "{reason}"),
+        Ok(()) => panic!("a frame as the live pid was delivered"),
+    }
     forge(&player, &mut sub, "pid-replayed", 8)
         .await
         .expect("a source not live is replayed");
