@@ -72,3 +72,31 @@ fn clock_now() -> String {
         % 86_400;
     format!("{:02}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use oberon_protocol::payloads::{LinkIncident, ProcessStatus};
+
+    #[test]
+    fn peer_text_is_escaped_for_the_terminal() {
+        let mut status = HubStatus {
+            processes: vec![ProcessStatus {
+                name: "a".into(),
+                version: "1\x1b]0;pwned\x07".into(),
+                ..ProcessStatus::default()
+            }],
+            recent_incidents: vec![LinkIncident {
+                reason: "x\nforged".into(),
+                ..LinkIncident::default()
+            }],
+            ..HubStatus::default()
+        };
+        sanitise(&mut status);
+        assert_eq!(status.processes[0].version, "1\\u{1b}]0;pwned\\u{7}");
+        assert_eq!(status.recent_incidents[0].reason, "x\\nforged");
+        let mut state = WatchState::default();
+        state.event("left a (b): \x1b[2J".into());
+        assert!(!state.events[0].1.contains('\x1b'));
+    }
+}
