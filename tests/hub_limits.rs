@@ -149,6 +149,7 @@ async fn hello_frames_over_4_kib_are_refused_at_once_and_hold_no_memory() {
         within("a bloated hello to end", t).await.expect("task");
     }
     let peak = peak_rss_mib(hub.proc.pid());
+    eprintln!("hub peak after 20 hellos of 16 MiB: {peak:.1} MiB");
     assert!(peak < 64.0, "the hub peaked at {peak:.0} MiB");
     // And the hub still serves.
     let _ok = hub.client("after").await;
@@ -468,6 +469,7 @@ async fn the_queue_budget_bounds_memory_across_receivers_and_comes_back() {
     .await;
     assert!(drops > 400, "drops {drops}");
     let peak = peak_rss_mib(hub.proc.pid());
+    eprintln!("hub peak with two 1 GiB non-readers, 400 MiB sent, 64 MiB budget: {peak:.1} MiB");
     // 64 MiB of queues, 2 x 16 MiB reader buffers, the runtime: not 800.
     assert!(peak < 200.0, "the hub peaked at {peak:.0} MiB");
 

@@ -54,24 +54,26 @@ impl Budget {
         Budget::new(usize::MAX)
     }
 
-    /// Takes `n` bytes if they fit.
+    /// Takes `n` bytes if they fit: one atomic add on the delivery path,
+    /// undone when it overshoots.
     fn try_take(&self, n: usize) -> bool {
-        self.used
-            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |used| {
-                used.checked_add(n).filter(|&u| u <= self.limit)
-            })
-            .is_ok()
+        let before = self.used.fetch_add(n, Ordering::Relaxed);
+        if before.saturating_add(n) <= self.limit {
+            return true;
+        }
+        self.used.fetch_sub(n, Ordering::Relaxed);
+        false
     }
 
     fn release(&self, n: usize) {
         if n > 0 {
-            self.used.fetch_sub(n, Ordering::AcqRel);
+            self.used.fetch_sub(n, Ordering::Relaxed);
         }
     }
 
     /// Bytes held now.
     pub fn used(&self) -> usize {
-        self.used.load(Ordering::Acquire)
+        self.used.load(Ordering::Relaxed)
     }
 
     pub fn limit(&self) -> usize {
@@ -222,12 +224,13 @@ impl LinkQueue {
                 if written == 0 {
                     break;
                 }
+                let mut freed = 0;
                 while written > 0 {
                     let Some(front) = state.frames.pop_front() else {
                         break;
                     };
                     state.bytes -= front.len();
-                    self.budget.release(front.len());
+                    freed += front.len();
                     if front.len() <= written {
                         written -= front.len();
                     } else {
@@ -235,6 +238,7 @@ impl LinkQueue {
                         written = 0;
                     }
                 }
+                self.budget.release(freed);
             }
         }
         let leftovers =
