@@ -606,3 +606,51 @@ async fn a_replaying_client_may_not_publish_as_a_live_process_unless_the_hub_all
         .await
         .expect("--replay live by default on an open loopback hub");
 }
+
+/// A hub bridged to zenoh on loopback with `--replay on`.
+fn bridged_strict_hub(listen: Option<u16>, connect: Option<u16>) -> Hub {
+    let mut args: Vec<String> = [
+        "--listen",
+        "127.0.0.1:0",
+        "--replay",
+        "on",
+        "--zenoh",
+        "--domain",
+        "limits",
+    ]
+    .map(String::from)
+    .to_vec();
+    if let Some(port) = listen {
+        args.extend(["--zenoh-listen".into(), format!("tcp/127.0.0.1:{port}")]);
+    }
+    if let Some(port) = connect {
+        args.extend(["--zenoh-connect".into(), format!("tcp/127.0.0.1:{port}")]);
+    }
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    Hub::start_with(&refs)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_zenoh_bridge_is_no_replay_and_carries_the_other_sides_processes() {
+    let port = common::free_port();
+    let a = bridged_strict_hub(Some(port), None);
+    let b = bridged_strict_hub(None, Some(port));
+    let pid = a.client("pid").await;
+    let thrusters = b.client("thrusters").await;
+    let mut sub = thrusters.subscribe(&THRUSTER_CMD).from("pid");
+    sub.ready().await;
+    // "pid" is live on B's zenoh side, and its frames come through once
+    // the bridge has declared it.
+    let m = within("a bridged THRUSTER_CMD", async {
+        loop {
+            pid.publish(&THRUSTER_CMD, &ThrusterCmd::default())
+                .await
+                .expect("publish");
+            if let Ok(m) = tokio::time::timeout(Duration::from_millis(200), sub.recv()).await {
+                return m.expect("open").expect("typed");
+            }
+        }
+    })
+    .await;
+    assert_eq!(m.header.source, "pid");
+}

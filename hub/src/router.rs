@@ -375,7 +375,9 @@ impl Router {
             let dest = header.dest.unwrap_or("*").to_owned();
             return self.delivery_error(from, header.seq, &dest, reason);
         }
+        // The bridge carries the zenoh side's own processes: not a replay.
         if header.source != sender.name
+            && from != BRIDGE_LINK
             && self.config.replay != ReplayRule::Live
             && (self.by_name.contains_key(header.source) || self.remote.contains_key(header.source))
         {
