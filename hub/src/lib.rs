@@ -9,6 +9,7 @@
 pub mod bridge;
 mod events;
 mod fasthash;
+mod gates;
 /// The criterion bench's driver of the real router; not part of the
 /// hub's API (enabled by the `bench-harness` feature the bench asks for).
 #[cfg(any(test, feature = "bench-harness"))]
@@ -192,14 +193,14 @@ impl Hub {
         }
         let router =
             router::Router::new(self.local_addr.to_string(), bridge_end, self.config.clone());
-        let gates = Arc::new(link::Gates::default());
+        let gates = Arc::new(gates::Gates::default());
         let router = router.run(events_rx, shutdown);
         let accept = async {
             loop {
                 match self.listener.accept().await {
                     Ok((stream, peer)) => {
                         let Some(pass) = gates.admit(&self.config) else {
-                            link::turn_away(stream, peer, &gates);
+                            gates::turn_away(stream, peer, &gates);
                             continue;
                         };
                         let context = link::Context {

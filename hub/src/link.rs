@@ -1,10 +1,7 @@
 //! One client connection: handshake, then a reader that batches frames to
 //! the router and a writer that drains the link's queue. The handshake is
-//! read with a frame limit of a few KiB and bounded fields; the gates bound
-//! how many connections are open and how many are still in the handshake.
+//! read with a frame limit of a few KiB and bounded fields.
 
-use std::net::SocketAddr;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -23,6 +20,7 @@ use tokio::net::TcpStream;
 use tokio::sync::{mpsc, oneshot};
 
 use crate::events::Event;
+use crate::gates::Pass;
 use crate::queue::{Batch, Budget, LinkQueue};
 use crate::table::LinkId;
 use crate::{HubConfig, ReplayRule};
@@ -38,69 +36,6 @@ pub(crate) struct Context {
     pub config: Arc<HubConfig>,
     pub events: mpsc::Sender<Event>,
     pub budget: Arc<Budget>,
-}
-
-/// Counts of open connections and of those still in the handshake.
-#[derive(Debug, Default)]
-pub(crate) struct Gates {
-    open: AtomicUsize,
-    handshaking: AtomicUsize,
-    turned_away: AtomicU64,
-}
-
-impl Gates {
-    /// A pass for one more connection, if the limits allow it.
-    pub(crate) fn admit(self: &Arc<Self>, config: &HubConfig) -> Option<Pass> {
-        if self.open.load(Ordering::Acquire) >= config.max_connections
-            || self.handshaking.load(Ordering::Acquire) >= config.max_handshakes
-        {
-            return None;
-        }
-        self.open.fetch_add(1, Ordering::AcqRel);
-        self.handshaking.fetch_add(1, Ordering::AcqRel);
-        Some(Pass {
-            gates: self.clone(),
-            handshaking: true,
-        })
-    }
-}
-
-/// One admitted connection; gives its places back when dropped.
-pub(crate) struct Pass {
-    gates: Arc<Gates>,
-    handshaking: bool,
-}
-
-impl Pass {
-    fn handshake_done(&mut self) {
-        if std::mem::take(&mut self.handshaking) {
-            self.gates.handshaking.fetch_sub(1, Ordering::AcqRel);
-        }
-    }
-}
-
-impl Drop for Pass {
-    fn drop(&mut self) {
-        self.handshake_done();
-        self.gates.open.fetch_sub(1, Ordering::AcqRel);
-    }
-}
-
-/// Closes a connection over the limits, telling it why if the socket takes
-/// the refusal at once (never waiting on it).
-pub(crate) fn turn_away(stream: TcpStream, peer: SocketAddr, gates: &Gates) {
-    let n = gates.turned_away.fetch_add(1, Ordering::AcqRel) + 1;
-    if n.is_power_of_two() {
-        tracing::warn!(%peer, "turned away (connection #{n} over the limits): the hub is full");
-    }
-    let mut out = BytesMut::new();
-    let refusal = HelloReply::Refused {
-        reason: RefuseReason::BadHello,
-        message: "the hub has too many connections (or handshakes) open; try later".into(),
-    };
-    if refusal.encode(&mut out).is_ok() {
-        let _ = stream.try_write(&out);
-    }
 }
 
 pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
