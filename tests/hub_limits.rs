@@ -131,9 +131,10 @@ async fn hello_frames_over_4_kib_are_refused_at_once_and_hold_no_memory() {
         "refused only after {:?}",
         started.elapsed()
     );
-    // Twenty hellos of 16 MiB each (a version that long) at once.
+    // Twenty hellos of just under the 16 MiB data frame limit each (a
+    // version that long) at once: a hub that read them whole held 420 MiB.
     let mut big = hello("bloat");
-    big.version = "v".repeat(16 << 20);
+    big.version = "v".repeat((16 << 20) - 200);
     let bytes = encoded_hello(&big);
     let mut tasks = Vec::new();
     for _ in 0..20 {
