@@ -266,3 +266,48 @@ fn bench_json_reports_every_pattern_for_every_transport() {
         );
     }
 }
+
+/// A frame whose schema id is not in the catalogue is shown raw with its
+/// header, never decoded as something else, even under a known name.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn spy_shows_a_frame_of_an_unknown_schema_raw_with_its_header() {
+    let hub = Hub::start();
+    let mut spy = Proc::spawn(&[
+        "spy", "--hub", &hub.addr, "--json", "--count", "1", "HEADING",
+    ]);
+    let stdout = spy.child.stdout.take().expect("stdout");
+    let publisher = hub.client("stranger").await;
+    within("spy joins", async {
+        loop {
+            let status = oberon(&["status", "--hub", &hub.addr, "--json"]);
+            if String::from_utf8_lossy(&status.stdout).contains("\"spy-") {
+                break;
+            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    })
+    .await;
+    // Sixteen bytes that would decode as a Heading, under another schema id.
+    let payload: Vec<u8> = (1..=16).collect();
+    publisher
+        .publish_raw("HEADING", None, 0x0bad_cafe, &payload)
+        .await
+        .expect("publish");
+    let line: serde_json::Value = tokio::task::spawn_blocking(move || {
+        let mut line = String::new();
+        BufReader::new(stdout).read_line(&mut line).expect("line");
+        serde_json::from_str(&line).expect("json line")
+    })
+    .await
+    .expect("spy output");
+    assert_eq!(line["name"], "HEADING");
+    assert_eq!(line["source"], "stranger");
+    assert_eq!(line["schema"], 0x0bad_cafe_u32);
+    assert!(line["payload"].get("heading").is_none(), "{line}");
+    assert_eq!(
+        line["payload"]["payload_hex"],
+        "0102030405060708090a0b0c0d0e0f10"
+    );
+    let why = line["payload"]["undecoded"].as_str().unwrap_or("");
+    assert!(why.contains("unknown schema 0x0badcafe"), "{line}");
+}

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use oberon_client::{Comms, RawMessage};
-use oberon_logfile::export::FieldUnits;
+use oberon_logfile::export::{to_hex, FieldUnits};
 use oberon_protocol::payloads::payload_to_json;
 
 use super::client_args::ClientArgs;
@@ -140,8 +140,10 @@ async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> 
 
 fn json_line(msg: &RawMessage, rate: f64) -> String {
     let h = msg.header();
-    let payload = payload_to_json(h.name, h.schema, msg.payload())
-        .unwrap_or_else(|e| serde_json::json!({ "undecoded": e }));
+    // Outside the catalogue (or not decodable): raw, never as another type.
+    let payload = payload_to_json(h.name, h.schema, msg.payload()).unwrap_or_else(
+        |e| serde_json::json!({ "undecoded": e, "payload_hex": to_hex(msg.payload()) }),
+    );
     serde_json::json!({
         "name": h.name,
         "source": h.source,
@@ -154,6 +156,9 @@ fn json_line(msg: &RawMessage, rate: f64) -> String {
     })
     .to_string()
 }
+
+/// Payload bytes a text line shows of a frame it cannot decode.
+const RAW_SHOWN: usize = 64;
 
 fn text_line(msg: &RawMessage, rate: f64, started: Instant, units: &mut FieldUnits) -> String {
     let h = msg.header();
@@ -170,7 +175,12 @@ fn text_line(msg: &RawMessage, rate: f64, started: Instant, units: &mut FieldUni
             }
             s
         }
-        Err(e) => format!("<{e}>"),
+        Err(e) => {
+            let raw = msg.payload();
+            let shown = &raw[..raw.len().min(RAW_SHOWN)];
+            let more = if raw.len() > RAW_SHOWN { "..." } else { "" };
+            format!("<{e}> {}{more}", to_hex(shown))
+        }
     };
     format!(
         "{:>9.3} {:<20} {:>10} -> {:<10} #{:<7} {:>7.1}/s {}",
