@@ -294,6 +294,51 @@ fn write_value(
 /// key's unit) or a string with a unit suffix, for a scalar, an `Option`,
 /// a fixed array or a `Vec` of them:
 /// `#[serde(deserialize_with = "oberon_protocol::units::de::metres")]`.
+/// The longest time any mission key or flag may name (about 116 days):
+/// longer is a typo, and would overflow the conversions to `Duration`.
+pub const MAX_SECONDS: f64 = 1e7;
+/// The rates a process may be asked to run at, in Hz.
+pub const RATE_HZ: std::ops::RangeInclusive<f64> = 1e-3..=1e4;
+
+/// `seconds` if it is a finite time in `[0, MAX_SECONDS]` (`> 0` unless
+/// `zero_ok`); else what is wrong, for an error that names the key.
+pub fn check_seconds(seconds: f64, zero_ok: bool) -> Result<f64, String> {
+    let low_ok = if zero_ok {
+        seconds >= 0.0
+    } else {
+        seconds > 0.0
+    };
+    if seconds.is_finite() && low_ok && seconds <= MAX_SECONDS {
+        Ok(seconds)
+    } else {
+        let low = if zero_ok { "[0" } else { "(0" };
+        Err(format!("{seconds} s is outside {low}, {MAX_SECONDS:e}] s"))
+    }
+}
+
+/// `hz` if it is a rate within [`RATE_HZ`]; else what is wrong.
+pub fn check_rate(hz: f64) -> Result<f64, String> {
+    if RATE_HZ.contains(&hz) {
+        Ok(hz)
+    } else {
+        Err(format!(
+            "{hz} Hz is outside [{:e}, {:e}] Hz",
+            RATE_HZ.start(),
+            RATE_HZ.end()
+        ))
+    }
+}
+
+/// A period as a `Duration`, never panicking: bounded to [1 us, MAX_SECONDS].
+pub fn period(seconds: f64) -> std::time::Duration {
+    let s = if seconds.is_nan() {
+        MAX_SECONDS
+    } else {
+        seconds.clamp(1e-6, MAX_SECONDS)
+    };
+    std::time::Duration::from_secs_f64(s)
+}
+
 pub mod de {
     use std::fmt;
     use std::marker::PhantomData;
@@ -416,6 +461,27 @@ pub mod de {
         Hertz "Hz" hertz,
         MetresPerSecond "m/s" metres_per_second,
         RadiansPerSecond "rad/s" radians_per_second,
+    }
+}
+
+#[cfg(test)]
+mod bounds_tests {
+    use super::*;
+
+    #[test]
+    fn extreme_times_and_rates_are_refused_and_periods_never_panic() {
+        for bad in [1e300, f64::INFINITY, f64::NAN, -1.0, 0.0] {
+            assert!(check_seconds(bad, false).is_err(), "{bad}");
+        }
+        assert_eq!(check_seconds(0.0, true), Ok(0.0));
+        for bad in [1e-300, 1e300, 0.0, f64::NAN, f64::INFINITY] {
+            assert!(check_rate(bad).is_err(), "{bad}");
+        }
+        assert_eq!(check_rate(50.0), Ok(50.0));
+        for s in [1e300, 1e-300, f64::NAN, f64::INFINITY, -5.0] {
+            let p = period(s);
+            assert!(p > std::time::Duration::ZERO);
+        }
     }
 }
 

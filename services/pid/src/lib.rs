@@ -65,7 +65,7 @@ pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(
     let mut status_tick = interval(1.0 / s.status_rate, scale);
     let mut last_step = Instant::now();
     let mut last_stop: Option<String> = None;
-    let reply_timeout = Duration::from_secs_f64(s.reply_timeout_ms / 1000.0);
+    let reply_timeout = oberon_protocol::units::period(s.reply_timeout_ms / 1000.0);
     tracing::info!(mode = ?s.mode, waypoints = s.helm.waypoints.len(), "pid running");
     tokio::pin!(shutdown);
     loop {
@@ -200,7 +200,8 @@ impl VsiReader {
 }
 
 fn interval(period: f64, scale: f64) -> tokio::time::Interval {
-    let mut i = tokio::time::interval(Duration::from_secs_f64(period / scale));
+    // Bounded: a validated rate at an extreme time scale never panics here.
+    let mut i = tokio::time::interval(oberon_protocol::units::period(period / scale));
     i.set_missed_tick_behavior(MissedTickBehavior::Delay);
     i
 }

@@ -2,6 +2,7 @@
 //! `[pid.helm]` and `[pid.helm.model]`).
 
 use oberon_protocol::payloads::PidMode;
+use oberon_protocol::units as bounds;
 use oberon_protocol::units::de as units;
 use serde::{Deserialize, Serialize};
 
@@ -205,24 +206,31 @@ fn check_loop(prefix: &str, l: &LoopSettings) -> Result<(), SettingsError> {
 
 impl Settings {
     pub fn validate(&self) -> Result<(), SettingsError> {
-        check("rate", self.rate, self.rate > 0.0, "a positive rate in Hz")?;
+        let rate = |hz: f64| bounds::check_rate(hz).is_ok();
+        let seconds = |s: f64| bounds::check_seconds(s, false).is_ok();
+        check(
+            "rate",
+            self.rate,
+            rate(self.rate),
+            "a rate in [1e-3, 1e4] Hz",
+        )?;
         check(
             "status_rate",
             self.status_rate,
-            self.status_rate > 0.0,
-            "a positive rate in Hz",
+            rate(self.status_rate),
+            "a rate in [1e-3, 1e4] Hz",
         )?;
         check(
             "stale_after",
             self.stale_after,
-            self.stale_after > 0.0,
-            "a positive number of seconds",
+            seconds(self.stale_after),
+            "a time in (0, 1e7] s",
         )?;
         check(
             "reply_timeout_ms",
             self.reply_timeout_ms,
-            self.reply_timeout_ms > 0.0,
-            "a positive number of milliseconds",
+            seconds(self.reply_timeout_ms / 1000.0),
+            "a time in (0, 1e10] ms",
         )?;
         if !oberon_protocol::names::is_process_name(&self.vsi) {
             return Err(bad("vsi", format!("{:?} is not a process name", self.vsi)));

@@ -13,7 +13,6 @@ mod sensors;
 pub use sensors::{Gyro, PressureSensor, Settings, SettingsError};
 
 use std::future::Future;
-use std::time::Duration;
 
 use oberon_client::{Comms, ConnectError, Options, PublishError};
 use oberon_protocol::payloads::{SimTruth, DEPTH, HEADING, SIM_TRUTH, YAW_RATE};
@@ -90,7 +89,8 @@ pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(
 /// A tick every `period` mission seconds. Missed ticks burst so that the
 /// average rate holds when the machine is busy.
 fn interval(period: f64, scale: f64) -> tokio::time::Interval {
-    let mut i = tokio::time::interval(Duration::from_secs_f64(period / scale));
+    // Bounded: a validated rate at an extreme time scale never panics here.
+    let mut i = tokio::time::interval(oberon_protocol::units::period(period / scale));
     i.set_missed_tick_behavior(MissedTickBehavior::Burst);
     i
 }

@@ -69,8 +69,8 @@ impl Settings {
             ("heading_rate", self.heading_rate),
             ("depth_rate", self.depth_rate),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(key, format!("must be a positive rate in Hz, not {v}")));
+            if let Err(e) = oberon_protocol::units::check_rate(v) {
+                return Err(bad(key, format!("must be a rate in Hz: {e}")));
             }
         }
         for (key, v) in [

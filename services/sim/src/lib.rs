@@ -15,7 +15,6 @@ pub use dynamics::{Thrust, Vehicle, VehicleParams};
 pub use settings::{Settings, SettingsError};
 
 use std::future::Future;
-use std::time::Duration;
 
 use oberon_client::{Comms, ConnectError, Options, PublishError};
 use oberon_protocol::payloads::{SIM_TRUTH, SIM_WORLD, THRUSTER_CMD};
@@ -98,7 +97,8 @@ pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(
 /// average rate holds on a busy machine (each step integrates the time
 /// that really passed, so a burst costs nothing in accuracy).
 fn interval(period: f64, scale: f64) -> tokio::time::Interval {
-    let mut i = tokio::time::interval(Duration::from_secs_f64(period / scale));
+    // Bounded: a validated rate at an extreme time scale never panics here.
+    let mut i = tokio::time::interval(oberon_protocol::units::period(period / scale));
     i.set_missed_tick_behavior(MissedTickBehavior::Burst);
     i
 }

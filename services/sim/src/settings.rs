@@ -81,6 +81,12 @@ fn bad(key: impl Into<String>, message: impl Into<String>) -> SettingsError {
     }
 }
 
+fn rate(key: &str, hz: f64) -> Result<(), SettingsError> {
+    oberon_protocol::units::check_rate(hz)
+        .map(|_| ())
+        .map_err(|e| bad(key, format!("must be a rate in Hz: {e}")))
+}
+
 fn positive(key: &str, v: f64) -> Result<(), SettingsError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -113,8 +119,8 @@ impl Settings {
         if !self.start_heading_deg.is_finite() {
             return Err(bad("start_heading_deg", "must be a number"));
         }
-        positive("truth_rate", self.truth_rate)?;
-        positive("world_rate", self.world_rate)?;
+        rate("truth_rate", self.truth_rate)?;
+        rate("world_rate", self.world_rate)?;
         positive("command_timeout", self.command_timeout)?;
         self.vehicle
             .check()

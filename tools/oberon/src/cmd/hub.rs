@@ -145,9 +145,20 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("commhub");
     // The hub pings every second; a link needs a second chance to answer.
     anyhow::ensure!(
-        args.ping_timeout.is_finite() && args.ping_timeout >= 2.0,
-        "commhub: --ping-timeout must be at least 2 seconds (twice the ping interval), not {}",
+        args.ping_timeout.is_finite()
+            && args.ping_timeout >= 2.0
+            && args.ping_timeout <= oberon_protocol::units::MAX_SECONDS,
+        "commhub: --ping-timeout must be at least 2 seconds (twice the ping interval) and at \
+         most {:e}, not {}",
+        oberon_protocol::units::MAX_SECONDS,
         args.ping_timeout
+    );
+    // Sent to clients as a u32 in the welcome; below 1 KiB no hello fits.
+    anyhow::ensure!(
+        (1024..=u32::MAX as usize).contains(&args.max_frame),
+        "commhub: --max-frame must be within [1024, {}] bytes, not {}",
+        u32::MAX,
+        args.max_frame
     );
     let frame_deadline = Duration::try_from_secs_f64(args.frame_deadline)
         .ok()

@@ -61,10 +61,8 @@ pub fn parse_size(s: &str) -> Result<u64, String> {
 }
 
 fn seconds(what: &str, s: f64) -> anyhow::Result<Duration> {
-    anyhow::ensure!(
-        s.is_finite() && s > 0.0,
-        "{what} must be a positive number of seconds, not {s}"
-    );
+    let s = oberon_protocol::units::check_seconds(s, false)
+        .map_err(|e| anyhow::anyhow!("logger: {what} must be a time: {e}"))?;
     Ok(Duration::from_secs_f64(s))
 }
 

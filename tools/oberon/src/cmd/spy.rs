@@ -79,9 +79,14 @@ async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> 
     sub.ready().await;
     let started = Instant::now();
     let mut rates: BTreeMap<String, NameRate> = BTreeMap::new();
-    let deadline = args
-        .duration
-        .map(|s| tokio::time::Instant::now() + Duration::from_secs_f64(s.max(0.0)));
+    let deadline = match args.duration {
+        Some(s) => {
+            let s = oberon_protocol::units::check_seconds(s, true)
+                .map_err(|e| anyhow::anyhow!("spy: --duration must be a time: {e}"))?;
+            Some(tokio::time::Instant::now() + Duration::from_secs_f64(s))
+        }
+        None => None,
+    };
     let stop = async {
         match deadline {
             Some(d) => tokio::time::sleep_until(d).await,

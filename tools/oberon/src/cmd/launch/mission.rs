@@ -10,6 +10,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use oberon_protocol::units as bounds;
 use oberon_protocol::units::de as units;
 use serde::Deserialize;
 
@@ -399,32 +400,25 @@ fn check_info(m: &MissionInfo) -> Result<(), (&'static str, String)> {
         return Err(("name", "must not be empty".into()));
     }
     if let Some(d) = m.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err((
-                "duration",
-                format!("must be a positive number of seconds, not {d}"),
-            ));
-        }
+        bounds::check_seconds(d, false)
+            .map_err(|e| ("duration", format!("must be a time: {e}")))?;
     }
-    if !(m.time_scale.is_finite() && m.time_scale > 0.0 && m.time_scale <= 100.0) {
+    // Below 1e-3 a mission second lasts over a quarter of an hour of wall time,
+    // and wall durations derived from it would overflow.
+    if !(m.time_scale.is_finite() && m.time_scale >= 1e-3 && m.time_scale <= 100.0) {
         return Err((
             "time_scale",
-            format!("must be in (0, 100], not {}", m.time_scale),
+            format!("must be in (0, 100] (at least 1e-3), not {}", m.time_scale),
         ));
     }
     Ok(())
 }
 
 fn check_launch(l: &LaunchSettings) -> Result<(), (&'static str, String)> {
-    if !(l.stop_timeout.is_finite() && l.stop_timeout > 0.0) {
-        return Err((
-            "stop_timeout",
-            "must be a positive number of seconds".into(),
-        ));
-    }
-    if !(l.start_interval.is_finite() && l.start_interval >= 0.0) {
-        return Err(("start_interval", "must be a number of seconds >= 0".into()));
-    }
+    bounds::check_seconds(l.stop_timeout, false)
+        .map_err(|e| ("stop_timeout", format!("must be a time: {e}")))?;
+    bounds::check_seconds(l.start_interval, true)
+        .map_err(|e| ("start_interval", format!("must be a time: {e}")))?;
     if l.log_dir.is_empty() {
         return Err(("log_dir", "must not be empty".into()));
     }
@@ -433,10 +427,13 @@ fn check_launch(l: &LaunchSettings) -> Result<(), (&'static str, String)> {
             return Err(("hub", format!("{hub:?} is not HOST:PORT")));
         }
     }
-    if !(l.join_timeout.is_finite() && l.join_timeout >= 0.0) {
+    if bounds::check_seconds(l.join_timeout, true).is_err() {
         return Err((
             "join_timeout",
-            "must be a number of seconds >= 0 (0: no watch)".into(),
+            format!(
+                "must be a time in [0, {:e}] s (0: no watch)",
+                bounds::MAX_SECONDS
+            ),
         ));
     }
     Ok(())

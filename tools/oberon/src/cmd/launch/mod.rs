@@ -81,10 +81,8 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         None => None,
     };
     if let Some(d) = args.duration {
-        anyhow::ensure!(
-            d.is_finite() && d > 0.0,
-            "--duration must be a positive number of seconds, not {d}"
-        );
+        oberon_protocol::units::check_seconds(d, false)
+            .map_err(|e| anyhow::anyhow!("--duration must be a time: {e}"))?;
     }
     let duration = args.duration.or(mission.info.duration);
     let wall_duration = duration.map(|d| Duration::from_secs_f64(d / mission.info.time_scale));

@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use oberon_protocol::units as bounds;
 use oberon_protocol::units::de as units;
 use serde::Deserialize;
 use toml::Spanned;
@@ -107,6 +108,8 @@ type Invalid = (String, String);
 
 /// Checks every `[[process]]`; the error names `process[i].KEY`.
 pub fn check_processes(ps: &[ProcessSpec]) -> Result<(), Invalid> {
+    // Names seen so far, with their index: linear in the number of processes.
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
     for (i, p) in ps.iter().enumerate() {
         let key = |k: &str| format!("process[{i}].{k}");
         let name = p.name.get_ref();
@@ -116,7 +119,7 @@ pub fn check_processes(ps: &[ProcessSpec]) -> Result<(), Invalid> {
                 format!("{name:?} is not a process name ([a-z0-9_-]{{1,32}}, not commhub)"),
             ));
         }
-        if let Some(j) = ps[..i].iter().position(|q| q.name.get_ref() == name) {
+        if let Some(j) = seen.insert(name.as_str(), i) {
             return Err((
                 key("name"),
                 format!("{name:?} is already the name of process[{j}]"),
@@ -166,14 +169,12 @@ pub fn check_processes(ps: &[ProcessSpec]) -> Result<(), Invalid> {
         {
             return Err((key("cwd"), "must be a directory path".into()));
         }
-        if !(p.backoff.is_finite() && p.backoff > 0.0) {
-            return Err((
-                key("backoff"),
-                "must be a positive number of seconds".into(),
-            ));
-        }
-        if !(p.backoff_max.is_finite() && p.backoff_max >= p.backoff) {
-            return Err((key("backoff_max"), "must be a number >= backoff".into()));
+        bounds::check_seconds(p.backoff, false)
+            .map_err(|e| (key("backoff"), format!("must be a time: {e}")))?;
+        bounds::check_seconds(p.backoff_max, false)
+            .map_err(|e| (key("backoff_max"), format!("must be a time: {e}")))?;
+        if p.backoff_max < p.backoff {
+            return Err((key("backoff_max"), "must be >= backoff".into()));
         }
         if let Some(g) = &p.group {
             if !oberon_protocol::names::is_process_name(g) {
