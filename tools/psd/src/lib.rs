@@ -14,7 +14,9 @@
 
 mod auth;
 mod bus;
+mod conn;
 mod control;
+mod origin;
 mod ring;
 mod server;
 mod spy;
@@ -32,6 +34,7 @@ use tokio::net::TcpListener;
 use tokio::sync::watch;
 
 pub use auth::random_token;
+pub use conn::{Limits, DEFAULT_MAX_CONNECTIONS, DEFAULT_REQUEST_TIMEOUT};
 
 /// The default page address: loopback only.
 pub const DEFAULT_LISTEN: &str = "127.0.0.1:8080";
@@ -44,6 +47,10 @@ pub struct Config {
     pub listen: String,
     /// The token browsers must show; `None` on loopback makes one up.
     pub token: Option<String>,
+    /// Page origins allowed besides the listen address's own.
+    pub allow_origins: Vec<String>,
+    /// Connection limit and request deadline.
+    pub limits: Limits,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -76,6 +83,8 @@ pub struct Psd {
     auth: auth::Auth,
     comms: Comms,
     hub: String,
+    origins: origin::Origins,
+    limits: Limits,
 }
 
 impl Psd {
@@ -107,10 +116,14 @@ impl Psd {
             addr: first.to_string(),
             source,
         })?;
+        let origins = origin::Origins::new(&config.listen, addr, &config.allow_origins);
+        tracing::debug!("psd: pages allowed from {:?}", origins.list());
         let hub = config.comms.hub.clone();
         let comms = Comms::connect(config.comms).await?;
         Ok(Psd {
             hub,
+            origins,
+            limits: config.limits,
             listener,
             addr,
             auth,
@@ -146,12 +159,14 @@ impl Psd {
             state,
             auth: self.auth,
             comms: self.comms,
+            origins: self.origins,
             stop: stop.clone(),
             next_browser: Arc::new(AtomicU64::new(0)),
         };
-        let service = server::router(app).into_make_service_with_connect_info::<SocketAddr>();
+        let service = server::router(app).into_make_service_with_connect_info::<conn::Peer>();
         let mut graceful = stop.clone();
-        let serve = axum::serve(self.listener, service)
+        let listener = conn::BoundedListener::new(self.listener, self.limits);
+        let serve = axum::serve(listener, service)
             .with_graceful_shutdown(async move { bus::stopped(&mut graceful).await })
             .into_future();
         tokio::pin!(serve);

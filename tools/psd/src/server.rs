@@ -23,7 +23,9 @@ use tokio::sync::watch;
 
 use crate::auth::Auth;
 use crate::bus::{lock, stopped};
+use crate::conn::Peer;
 use crate::control::{self, Request, MAX_REQUEST};
+use crate::origin::Origins;
 use crate::state::State;
 use crate::view::{self, Cursors};
 
@@ -41,6 +43,7 @@ pub struct App {
     pub state: Arc<Mutex<State>>,
     pub auth: Auth,
     pub comms: Comms,
+    pub origins: Origins,
     pub stop: watch::Receiver<bool>,
     pub next_browser: Arc<AtomicU64>,
 }
@@ -90,32 +93,23 @@ async fn index(
     asset(INDEX_HTML, "text/html; charset=utf-8").await
 }
 
-/// A page from another site must not talk to the display from the
-/// operator's browser: when the browser says where the page came from,
-/// it must be this host.
-fn same_origin(headers: &HeaderMap) -> bool {
-    let Some(origin) = headers.get(header::ORIGIN).and_then(|v| v.to_str().ok()) else {
-        return true; // not a browser page (a script or a test client)
-    };
-    let host = headers
-        .get(header::HOST)
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("");
-    let origin_host = origin
-        .strip_prefix("http://")
-        .or_else(|| origin.strip_prefix("https://"))
-        .unwrap_or(origin);
-    !host.is_empty() && origin_host.eq_ignore_ascii_case(host)
-}
-
 async fn ws(
     AxumState(app): AxumState<App>,
-    ConnectInfo(peer): ConnectInfo<SocketAddr>,
+    ConnectInfo(Peer(peer)): ConnectInfo<Peer>,
     Query(q): Query<HashMap<String, String>>,
     headers: HeaderMap,
     upgrade: WebSocketUpgrade,
 ) -> Response {
-    if !same_origin(&headers) {
+    // A page from another site (also one reached by DNS rebinding) must
+    // not talk to the display from the operator's browser.
+    let origin = headers
+        .get(header::ORIGIN)
+        .map(|v| v.to_str().unwrap_or("?"));
+    if !app.origins.allows(origin) {
+        tracing::warn!(
+            "psd: refused a WebSocket from {peer}: page origin {:?} is not this display's",
+            origin.unwrap_or_default()
+        );
         return (
             StatusCode::FORBIDDEN,
             "psd: a page from another origin may not connect\n",

@@ -25,6 +25,29 @@ pub struct PsdArgs {
     /// Name on the bus.
     #[arg(long, default_value = "psd")]
     pub name: String,
+    /// A page origin allowed to open the WebSocket besides the listen
+    /// address's own (e.g. `http://psd.vehicle:8080`); repeatable.
+    #[arg(long = "allow-origin", value_name = "ORIGIN")]
+    pub allow_origins: Vec<String>,
+    /// Open web connections at most; further ones are closed at once.
+    #[arg(long, default_value_t = oberon_psd::DEFAULT_MAX_CONNECTIONS as u32,
+          value_parser = clap::value_parser!(u32).range(1..=65_536))]
+    pub max_connections: u32,
+    /// Seconds a request (headers and body) may take from its first byte.
+    #[arg(long, default_value_t = oberon_psd::DEFAULT_REQUEST_TIMEOUT.as_secs_f64(),
+          value_parser = request_timeout)]
+    pub request_timeout: f64,
+}
+
+/// 0.1 to 3600 s: finite, and short enough that a drip cannot hold a slot.
+fn request_timeout(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .parse()
+        .map_err(|e| format!("{s:?} is not a number of seconds: {e}"))?;
+    if !(0.1..=3600.0).contains(&v) {
+        return Err(format!("{s} must be between 0.1 and 3600 seconds"));
+    }
+    Ok(v)
 }
 
 pub fn run(args: PsdArgs) -> anyhow::Result<()> {
@@ -44,6 +67,11 @@ pub fn run(args: PsdArgs) -> anyhow::Result<()> {
         comms: args.client.options(&args.name)?,
         listen,
         token,
+        allow_origins: args.allow_origins,
+        limits: oberon_psd::Limits {
+            max_connections: args.max_connections as usize,
+            request_timeout: std::time::Duration::from_secs_f64(args.request_timeout),
+        },
     };
     crate::runtime::block_on(async move {
         let psd = oberon_psd::Psd::bind(config).await?;
