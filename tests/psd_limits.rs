@@ -167,3 +167,21 @@ async fn a_rebinding_origin_is_refused_and_the_listen_origins_accepted() {
         "the allow-list"
     );
 }
+
+#[test]
+fn bad_limit_flags_are_refused_by_name() {
+    for (flag, value) in [
+        ("--request-timeout", "inf"),
+        ("--request-timeout", "1e300"),
+        ("--request-timeout", "0"),
+        ("--max-connections", "0"),
+    ] {
+        let out = std::process::Command::new(common::OBERON)
+            .args(["psd", "--listen", "127.0.0.1:0", flag, value])
+            .output()
+            .expect("run oberon psd");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{flag} {value} was accepted");
+        assert!(err.contains(flag), "{flag} {value}: {err}");
+    }
+}
