@@ -128,7 +128,7 @@ fn mrclam_bad_lines_name_file_and_line() {
 /// the heading is the Vicon ground truth plus N(0, 0.01 rad) noise.
 #[test]
 fn mrclam_first_minutes() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/mrclam6");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/mrclam6");
     let ds = mrclam::load(&dir, "Robot1").expect("load");
     assert_eq!(ds.landmarks.len(), 15);
     // measurement noise of the camera, from the residuals against the truth
