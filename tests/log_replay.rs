@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-use common::{within, Hub, Proc};
+use common::{within, Hub, Proc, Scratch};
 use oberon_client::Comms;
 use oberon_logfile::LogReader;
 use oberon_protocol::payloads::{
@@ -16,23 +16,6 @@ use oberon_protocol::payloads::{
 };
 
 /// A scratch directory removed when the test ends.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("oberon-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("scratch dir");
-        Scratch(dir)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 /// One logged message as the comparison sees it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Seen {

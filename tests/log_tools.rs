@@ -9,32 +9,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
-use common::{within, Hub, OBERON};
+use common::{within, Hub, Scratch, OBERON};
 use oberon_logfile::{LogReader, LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::payloads::{Heading, LoggerStatus, HEADING};
 use oberon_protocol::{HeaderRef, Payload, Topic};
-
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("oberon-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("scratch dir");
-        Scratch(dir)
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 fn oberon(args: &[&str]) -> Output {
     Command::new(OBERON)

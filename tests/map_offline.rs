@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-use common::OBERON;
+use common::{Scratch, OBERON};
 use serde_json::Value;
 
 const MRCLAM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mrclam6");
@@ -32,26 +32,6 @@ fn ok(out: &std::process::Output) -> String {
 }
 
 /// A scratch directory removed at the end of the test.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(tag: &str) -> Scratch {
-        let p = std::env::temp_dir().join(format!("oberon-map-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).expect("mkdir");
-        Scratch(p)
-    }
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 /// Deterministic N(0, 1) samples (SplitMix64 + Box-Muller), so the test data is fixed.
 struct Noise(u64);
 
@@ -196,7 +176,7 @@ fn landmarks_by_id(v: &Value) -> HashMap<u64, (f64, f64)> {
 
 #[test]
 fn map_run_json_has_both_maps_every_relative_state_and_table_6_2() {
-    let s = Scratch::new("json");
+    let s = Scratch::new("map-json");
     let input = write_pool(&s);
     let doc = run_json(&input, &["--init-from-truth"]);
     for key in ["gpf", "amf", "metrics", "stats", "config"] {
@@ -270,7 +250,7 @@ fn map_run_json_has_both_maps_every_relative_state_and_table_6_2() {
 
 #[test]
 fn triangles_and_the_cycle_basis_give_the_same_map() {
-    let s = Scratch::new("rules");
+    let s = Scratch::new("map-rules");
     let input = write_pool(&s);
     let a = run_json(&input, &["--loop-rule", "triangles"]);
     let b = run_json(&input, &["--loop-rule", "cycle-basis"]);
@@ -324,7 +304,7 @@ fn check_png(path: &Path) {
 
 #[test]
 fn map_run_text_prints_table_6_2_and_plot_writes_svgs_and_pngs() {
-    let s = Scratch::new("plot");
+    let s = Scratch::new("map-plot");
     let input = write_pool(&s);
     let dir = s.path("figs");
     let out = ok(&oberon(&[
@@ -383,7 +363,7 @@ fn map_run_text_prints_table_6_2_and_plot_writes_svgs_and_pngs() {
 /// compass: the heading is the Vicon ground truth plus N(0, 0.01 rad) noise.
 #[test]
 fn import_mrclam_then_map_run_meets_bounds_on_real_data() {
-    let s = Scratch::new("mrclam");
+    let s = Scratch::new("map-mrclam");
     let out = s.path("mrclam.jsonl");
     let imp = oberon(&[
         "map",
@@ -462,7 +442,7 @@ fn import_mrclam_then_map_run_meets_bounds_on_real_data() {
 
 #[test]
 fn a_bad_line_is_an_error_naming_file_and_line() {
-    let s = Scratch::new("bad");
+    let s = Scratch::new("map-bad");
     let p = s.path("bad.jsonl");
     std::fs::write(
         &p,
@@ -488,7 +468,7 @@ fn a_bad_line_is_an_error_naming_file_and_line() {
 
 #[test]
 fn a_damaged_mcap_log_is_an_error_naming_the_file() {
-    let s = Scratch::new("mcap");
+    let s = Scratch::new("map-mcap");
     let p = s.path("log.mcap");
     std::fs::write(&p, b"\x89MCAP0\r\n").expect("write");
     let out = oberon(&["map", "run", "--input", p.to_str().expect("path")]);
@@ -511,7 +491,7 @@ async fn map_run_reads_a_log_written_by_the_logger() {
         (3, 4.0, 11.0),
         (4, 14.0, -2.0),
     ];
-    let s = Scratch::new("log");
+    let s = Scratch::new("map-log");
     let hub = Hub::start();
     let dir = s.path("logs");
     let started = common::start_logger(
@@ -610,7 +590,7 @@ async fn map_run_reads_a_log_written_by_the_logger() {
 /// associated landmark by the (ignored) labels of its observations.
 #[test]
 fn unlabelled_observations_are_associated_by_gating() {
-    let s = Scratch::new("unlabelled");
+    let s = Scratch::new("map-unlabelled");
     let input = write_pool(&s);
     let doc = run_json(&input, &["--init-from-truth", "--labels", "ignore"]);
     let (g, a) = (
@@ -706,7 +686,7 @@ fn nearest(cl: &[(Vec<u64>, (f64, f64))], p: (f64, f64)) -> (usize, f64) {
 ///   landmarks are ever seen together, and the GPF maps nothing.
 #[test]
 fn unlabelled_mrclam_maps_one_landmark_per_cluster() {
-    let s = Scratch::new("mrclam-unlabelled");
+    let s = Scratch::new("map-mrclam-unlabelled");
     let out = s.path("mrclam.jsonl");
     ok(&oberon(&[
         "map",

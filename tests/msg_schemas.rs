@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
+use common::Scratch;
 use oberon_logfile::{LogWriter, WriterOptions};
 use oberon_protocol::catalogue;
 use oberon_protocol::frame::message_frame;
@@ -23,23 +24,6 @@ use oberon_protocol::payloads::{
 use oberon_protocol::{HeaderRef, Payload, Topic};
 use serde_json::Value;
 use suite_support::{mission, Launch, OBERON};
-
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("oberon-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("scratch dir");
-        Scratch(dir)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 fn export_mcap_json(log: &Path, out: &Path) {
     let run = Command::new(OBERON)
