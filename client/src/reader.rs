@@ -53,6 +53,9 @@ pub struct FrameReader<R> {
     frame_deadline: Duration,
     /// When the first byte of the incomplete frame in `buf` was seen.
     begun: Option<Instant>,
+    /// When the last read returned: bytes left after a frame arrived then,
+    /// so the clock is read once per read, not once per frame.
+    last_read: Instant,
 }
 
 impl<R: AsyncRead + Unpin> FrameReader<R> {
@@ -63,13 +66,15 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
     /// Continues with bytes already read from `stream` (after a handshake
     /// read on the unsplit socket, say).
     pub fn with_buffer(stream: R, buf: BytesMut, max_frame: usize) -> FrameReader<R> {
-        let begun = (!buf.is_empty()).then(Instant::now);
+        let now = Instant::now();
+        let begun = (!buf.is_empty()).then_some(now);
         FrameReader {
             stream,
             buf,
             max_frame,
             frame_deadline: DEFAULT_FRAME_DEADLINE,
             begun,
+            last_read: now,
         }
     }
 
@@ -103,7 +108,7 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
         let frame = split_frame(&mut self.buf, self.max_frame)?;
         if frame.is_some() {
             // What follows the frame arrived with it: its clock starts now.
-            self.begun = (!self.buf.is_empty()).then(Instant::now);
+            self.begun = (!self.buf.is_empty()).then_some(self.last_read);
         }
         Ok(frame)
     }
@@ -151,9 +156,8 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
                 buffered: self.buf.len(),
             }),
             Ok(Ok(_)) => {
-                if self.begun.is_none() {
-                    self.begun = Some(Instant::now());
-                }
+                self.last_read = Instant::now();
+                self.begun.get_or_insert(self.last_read);
                 Ok(())
             }
             Ok(Err(e)) => Err(ReadError::Io(e)),
