@@ -20,6 +20,7 @@
 //! ```
 
 mod error;
+mod inbox;
 mod link;
 pub mod net;
 mod options;
@@ -30,8 +31,9 @@ mod zenoh_config;
 mod zenoh_link;
 
 pub use error::{ConnectError, PublishError, RecvError};
+pub use inbox::Inbox;
 pub use options::{Options, ZenohOptions, DEFAULT_HUB};
-pub use subscription::{Message, RawMessage, RawSubscription, Subscription};
+pub use subscription::{decode_message, Message, RawMessage, RawSubscription, Subscription};
 pub use zenoh_config::{
     check_users_file, describe_security, read_password, zenoh_config, ZenohAuth, ZenohConfigError,
     ZenohNet, ZenohTls,
@@ -42,7 +44,7 @@ use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use tokio::sync::{broadcast, oneshot, watch};
+use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
 use link::Route;
 use oberon_protocol::control::{Control, RefuseReason};
@@ -358,17 +360,41 @@ impl Comms {
         Subscription::new(self.clone(), topic.name().to_owned())
     }
 
+    /// One inbox for several filters, delivering in the hub's order
+    /// (`Inbox::add`).
+    pub fn inbox(&self) -> Inbox {
+        Inbox::new(self.clone())
+    }
+
     /// An untyped subscription by name glob (spy, logger).
     pub fn subscribe_raw(&self, name_glob: &str) -> RawSubscription {
         RawSubscription::new(self.clone(), name_glob.to_owned())
     }
 
     fn register(&self, name: &str, source: &str) -> (u32, tokio::sync::mpsc::Receiver<Frame>) {
+        let (tx, rx) = self.channel();
+        let id = self.register_route(name, source, tx, None);
+        (id, rx)
+    }
+
+    /// A channel of the configured subscription capacity.
+    fn channel(&self) -> (mpsc::Sender<Frame>, mpsc::Receiver<Frame>) {
+        mpsc::channel(self.inner().opts.subscription_capacity)
+    }
+
+    /// Registers one (name, source) filter feeding `tx`; routes with the same
+    /// `group` get a frame once. Returns the subscription id.
+    fn register_route(
+        &self,
+        name: &str,
+        source: &str,
+        tx: mpsc::Sender<Frame>,
+        group: Option<u32>,
+    ) -> u32 {
         let inner = self.inner();
-        let (tx, rx) = tokio::sync::mpsc::channel(inner.opts.subscription_capacity);
         let id = inner.next_sub_id.fetch_add(1, Ordering::Relaxed);
         if inner.closed.load(Ordering::Acquire) {
-            return (id, rx); // tx dropped: the stream ends at once
+            return id; // tx dropped: the stream ends at once
         }
         lock(&inner.subs).push(SubEntry {
             id,
@@ -376,6 +402,7 @@ impl Comms {
                 name: name.to_owned(),
                 source: source.to_owned(),
                 tx,
+                group: group.unwrap_or(id),
             },
         });
         inner.subs_version.fetch_add(1, Ordering::AcqRel);
@@ -384,7 +411,7 @@ impl Comms {
             name: name.to_owned(),
             source: source.to_owned(),
         });
-        (id, rx)
+        id
     }
 
     fn unregister(&self, id: u32) {

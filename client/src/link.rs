@@ -131,6 +131,9 @@ pub(crate) struct Route {
     pub name: String,
     pub source: String,
     pub tx: tokio::sync::mpsc::Sender<Frame>,
+    /// Routes of one inbox share a channel and a group: a frame that
+    /// matches several of them is delivered once.
+    pub group: u32,
 }
 
 /// The reader's copy of the subscription table, refreshed when it changes.
@@ -146,6 +149,8 @@ pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame
     let version = inner.subs_version.load(Ordering::Acquire);
     if cache.version != Some(version) {
         cache.routes = inner.routes();
+        // Sorted by group: the routes of one inbox are neighbours.
+        cache.routes.sort_by_key(|r| r.group);
         cache.version = Some(version);
     }
     let Ok(header) = frame.header() else {
@@ -153,10 +158,15 @@ pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame
         return;
     };
     let direct = header.dest.is_some();
+    let mut delivered_to = None;
     for route in &cache.routes {
+        if delivered_to == Some(route.group) {
+            continue;
+        }
         let wanted = glob_match(&route.name, header.name)
             && (direct || glob_match(&route.source, header.source));
         if wanted {
+            delivered_to = Some(route.group);
             // A full subscription makes us wait: the hub then queues for
             // us and drops the oldest, which it counts.
             let _ = route.tx.send(frame.clone()).await;

@@ -167,7 +167,7 @@ impl<T: Payload> Subscription<T> {
         }
         self.core
             .poll_frame(cx)
-            .map(|f| f.map(|frame| decode_typed(self.core.comms.name(), &frame)))
+            .map(|f| f.map(|frame| decode_message(self.core.comms.name(), &frame)))
     }
 
     /// Calls `f` for every item on a task of its own, until the link closes
@@ -185,7 +185,9 @@ impl<T: Payload> Subscription<T> {
     }
 }
 
-fn decode_typed<T: Payload>(process: &str, frame: &Frame) -> Result<Message<T>, RecvError> {
+/// Decodes `frame` as a `T` for `process`: a frame of another schema, or
+/// one that does not decode, is an error naming the message and its source.
+pub fn decode_message<T: Payload>(process: &str, frame: &Frame) -> Result<Message<T>, RecvError> {
     let header = frame.header().map_err(|e| RecvError::Decode {
         process: process.to_owned(),
         name: "?".into(),

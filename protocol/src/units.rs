@@ -485,12 +485,33 @@ mod bounds_tests {
     }
 }
 
+/// An angle wrapped to (-pi, pi]: the one wrap every process uses.
+pub fn wrap_pi(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn angles_wrap_into_the_half_open_interval() {
+        use std::f64::consts::PI;
+        assert_eq!(wrap_pi(PI), PI);
+        assert!(close(wrap_pi(-PI), PI));
+        assert!(close(wrap_pi(3.0 * PI / 2.0), -PI / 2.0));
+        assert!(close(wrap_pi(-7.0), -7.0 + 2.0 * PI));
+        assert_eq!(wrap_pi(0.25), 0.25);
     }
 
     #[test]

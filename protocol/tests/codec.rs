@@ -302,6 +302,13 @@ fn every_registered_message_round_trips_through_json() {
         ),
         ("LOGGER_STATUS", json(LoggerStatus::default())),
         ("PLAYBACK_STATUS", json(PlaybackStatus::default())),
+        (
+            "APP_STATUS",
+            json(AppStatus {
+                warnings: vec!["slow".into()],
+                ..AppStatus::default()
+            }),
+        ),
     ];
     // A message added to the table must be added here too.
     assert_eq!(samples.len(), MESSAGES.len());

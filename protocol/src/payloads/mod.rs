@@ -123,6 +123,7 @@ payload_types! {
     HubStatus => "HubStatus",
     LoggerStatus => "LoggerStatus",
     PlaybackStatus => "PlaybackStatus",
+    AppStatus => "AppStatus",
     KeyValues => "KeyValues",
 }
 
@@ -187,6 +188,8 @@ catalogue! {
         "The logger's file, counts and write error.";
     PLAYBACK_STATUS: PlaybackStatus, from ["play"], "1 Hz",
         "Playback's position, rate and state.";
+    APP_STATUS: AppStatus, from ["any"], "1 Hz",
+        "A process's health: tick and message rates, handler times, inbox depth, warnings.";
 }
 
 /// The payload type of a known message name.

@@ -87,3 +87,37 @@ pub struct KeyValues {
     /// FIELD=VALUE pairs as given, values as text.
     pub fields: BTreeMap<String, String>,
 }
+
+/// Every process's health, from the App framework once a second.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AppStatus {
+    /// Time since the app started.
+    #[schemars(extend("unit" = "s"))]
+    pub uptime: f64,
+    /// Ticks handled per second over the last report (all the app's ticks).
+    #[schemars(extend("unit" = "Hz"))]
+    pub tick_rate: f64,
+    /// Ticks it asked for per second (the sum of its tick rates).
+    #[schemars(extend("unit" = "Hz"))]
+    pub tick_rate_wanted: f64,
+    /// Messages handled per second over the last report.
+    #[schemars(extend("unit" = "Hz"))]
+    pub mail_rate: f64,
+    /// Median time in a handler (message, tick or event) over the last report.
+    #[schemars(extend("unit" = "us"))]
+    pub handler_p50: f64,
+    /// Longest time in a handler over the last report.
+    #[schemars(extend("unit" = "us"))]
+    pub handler_max: f64,
+    /// Most messages waiting in the inbox at once over the last report.
+    pub inbox_depth: u32,
+    /// Messages handled since the start.
+    pub mail: u64,
+    /// Messages refused since the start: wrong schema or undecodable.
+    pub bad_mail: u64,
+    /// Frames the hub dropped for this app since the start (queue full).
+    pub dropped: u64,
+    /// Warnings raised over the last report, distinct, at most 8.
+    pub warnings: Vec<String>,
+}

@@ -12,85 +12,57 @@ mod sensors;
 
 pub use sensors::{Gyro, PressureSensor, Settings, SettingsError};
 
-use std::future::Future;
-
-use oberon_client::{Comms, ConnectError, Options, PublishError};
+use oberon_app::{App, AppError, Context, Mail, Tick, TickId};
 use oberon_protocol::payloads::{SimTruth, DEPTH, HEADING, SIM_TRUTH, YAW_RATE};
-use tokio::time::{Instant, MissedTickBehavior};
 
-#[derive(Debug, Clone)]
-pub struct Config {
-    pub comms: Options,
-    /// Mission seconds per wall-clock second.
-    pub time_scale: f64,
-    pub settings: Settings,
+/// The sampler as an app: the latest truth, sampled on two ticks.
+#[derive(Debug)]
+pub struct Sampler {
+    gyro: Gyro,
+    pressure: PressureSensor,
+    latest: Option<SimTruth>,
+    heading_tick: TickId,
+    depth_tick: TickId,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error(transparent)]
-    Publish(#[from] PublishError),
-    #[error("sampler: bad settings: {0}")]
-    Settings(#[from] SettingsError),
-}
+impl App for Sampler {
+    type Settings = Settings;
 
-/// Runs the sampler until `shutdown` completes.
-pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(), Error> {
-    config.settings.validate()?;
-    let s = config.settings.clone();
-    let scale = config.time_scale;
-    let comms = Comms::connect(config.comms.clone()).await?;
-    let mut truths = comms.subscribe(&SIM_TRUTH).from(&s.sim);
-    truths.ready().await;
-    let mut gyro = Gyro::new(&s);
-    let mut pressure = PressureSensor::new(&s);
-    let mut latest: Option<SimTruth> = None;
-    let mut heading_tick = interval(1.0 / s.heading_rate, scale);
-    let mut depth_tick = interval(1.0 / s.depth_rate, scale);
-    let mut last_heading = Instant::now();
-    tracing::info!(sim = %s.sim, "sampler waiting for SIM_TRUTH");
-    tokio::pin!(shutdown);
-    loop {
-        tokio::select! {
-            _ = &mut shutdown => break,
-            msg = truths.recv() => match msg {
-                Some(Ok(m)) => {
-                    if latest.is_none() {
-                        tracing::info!(psi = m.value.psi, "gyro aligned with the first SIM_TRUTH");
-                    }
-                    latest = Some(m.value);
-                }
-                Some(Err(e)) => tracing::warn!("ignoring SIM_TRUTH: {e}"),
-                None => break,
-            },
-            _ = heading_tick.tick() => {
-                let now = Instant::now();
-                let dt = (now - last_heading).as_secs_f64() * scale;
-                last_heading = now;
-                if let Some(truth) = latest {
-                    let (rate, heading) = gyro.sample(&truth, dt);
-                    comms.publish(&YAW_RATE, &rate).await?;
-                    comms.publish(&HEADING, &heading).await?;
-                }
-            }
-            _ = depth_tick.tick() => {
-                if let Some(truth) = latest {
-                    comms.publish(&DEPTH, &pressure.sample(&truth)).await?;
-                }
-            }
-        }
+    async fn start(s: Settings, ctx: &mut Context) -> Result<Self, AppError> {
+        s.validate()
+            .map_err(|e| ctx.fail(format!("bad settings: {e}")))?;
+        ctx.subscribe(&SIM_TRUTH).from(&s.sim);
+        tracing::info!(sim = %s.sim, "sampler waiting for SIM_TRUTH");
+        Ok(Sampler {
+            gyro: Gyro::new(&s),
+            pressure: PressureSensor::new(&s),
+            latest: None,
+            heading_tick: ctx.every(1.0 / s.heading_rate),
+            depth_tick: ctx.every(1.0 / s.depth_rate),
+        })
     }
-    comms.close().await;
-    Ok(())
-}
 
-/// A tick every `period` mission seconds. Missed ticks burst so that the
-/// average rate holds when the machine is busy.
-fn interval(period: f64, scale: f64) -> tokio::time::Interval {
-    // Bounded: a validated rate at an extreme time scale never panics here.
-    let mut i = tokio::time::interval(oberon_protocol::units::period(period / scale));
-    i.set_missed_tick_behavior(MissedTickBehavior::Burst);
-    i
+    async fn on_mail(&mut self, _ctx: &mut Context, mail: &Mail) -> Result<(), AppError> {
+        if let Some(truth) = mail.get(&SIM_TRUTH) {
+            if self.latest.is_none() {
+                tracing::info!(psi = truth.psi, "gyro aligned with the first SIM_TRUTH");
+            }
+            self.latest = Some(*truth);
+        }
+        Ok(())
+    }
+
+    async fn on_tick(&mut self, ctx: &mut Context, tick: Tick) -> Result<(), AppError> {
+        let Some(truth) = &self.latest else {
+            return Ok(());
+        };
+        if tick.id == self.heading_tick {
+            let (rate, heading) = self.gyro.sample(truth, tick.dt);
+            ctx.publish(&YAW_RATE, &rate).await?;
+            ctx.publish(&HEADING, &heading).await?;
+        } else if tick.id == self.depth_tick {
+            ctx.publish(&DEPTH, &self.pressure.sample(truth)).await?;
+        }
+        Ok(())
+    }
 }

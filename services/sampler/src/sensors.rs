@@ -3,6 +3,7 @@
 
 use oberon_protocol::payloads::{Depth, Heading, SimTruth, YawRate};
 use oberon_protocol::units::de as units;
+use oberon_protocol::units::wrap_pi;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
@@ -178,17 +179,6 @@ impl PressureSensor {
             depth: truth.depth + self.noise.sample(&mut self.rng),
             sigma: self.sigma,
         }
-    }
-}
-
-/// An angle wrapped to (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
     }
 }
 

@@ -4,10 +4,10 @@
 
 mod bench;
 mod cmd;
-mod logging;
 mod runtime;
 
 use clap::{Parser, Subcommand};
+use oberon_app::logging;
 
 #[derive(Debug, Parser)]
 #[command(

@@ -1,6 +1,6 @@
 //! One module per subcommand.
 
-pub mod client_args;
+pub use oberon_app::args as client_args;
 pub mod gpf;
 pub mod hub;
 pub mod launch;
@@ -21,18 +21,9 @@ pub mod vsi;
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-
 /// Reads a token file, trimming the trailing newline editors add.
 pub fn read_token(path: Option<&PathBuf>) -> anyhow::Result<Option<String>> {
-    let Some(path) = path else {
-        return Ok(None);
-    };
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read token file {}", path.display()))?;
-    let token = text.trim().to_owned();
-    anyhow::ensure!(!token.is_empty(), "token file {} is empty", path.display());
-    Ok(Some(token))
+    oberon_app::args::read_token(path.map(PathBuf::as_path)).map_err(anyhow::Error::msg)
 }
 
 /// A process name unique to this invocation, such as `spy-4711`.

@@ -13,7 +13,7 @@ pub struct PidArgs {
 pub fn run(args: PidArgs) -> anyhow::Result<()> {
     let name = args.common.name_or("pid");
     let _log = crate::logging::init(&name);
-    let mission = args.common.mission()?;
+    let mission = super::launch::mission::load(args.common.mission.as_deref())?;
     let config = oberon_pid::Config {
         comms: args.common.client.options(&name)?,
         time_scale: mission.info.time_scale,

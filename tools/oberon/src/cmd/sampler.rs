@@ -2,7 +2,7 @@
 
 use clap::Args;
 
-use super::launch::VehicleArgs;
+use super::launch::{run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct SamplerArgs {
@@ -11,17 +11,5 @@ pub struct SamplerArgs {
 }
 
 pub fn run(args: SamplerArgs) -> anyhow::Result<()> {
-    let name = args.common.name_or("sampler");
-    let _log = crate::logging::init(&name);
-    let mission = args.common.mission()?;
-    let config = oberon_sampler::Config {
-        comms: args.common.client.options(&name)?,
-        time_scale: mission.info.time_scale,
-        settings: mission.sampler,
-    };
-    crate::runtime::block_on(oberon_sampler::run(
-        config,
-        crate::runtime::shutdown_signal(),
-    ))??;
-    Ok(())
+    run_builtin::<oberon_sampler::Sampler>(&args.common, "sampler", |m| m.sampler.clone())
 }

@@ -13,7 +13,7 @@ pub struct VsiArgs {
 pub fn run(args: VsiArgs) -> anyhow::Result<()> {
     let name = args.common.name_or("vsi");
     let _log = crate::logging::init(&name);
-    let mission = args.common.mission()?;
+    let mission = super::launch::mission::load(args.common.mission.as_deref())?;
     let config = oberon_vsi::Config {
         comms: args.common.client.options(&name)?,
         time_scale: mission.info.time_scale,

@@ -9,7 +9,7 @@ mod child;
 mod effective;
 pub mod embedded;
 mod joins;
-pub mod locate;
+pub use oberon_app::mission::locate;
 pub mod machine;
 pub mod mission;
 mod overrides;
@@ -26,7 +26,7 @@ use std::time::Duration;
 use anyhow::Context;
 use clap::Args;
 
-pub use process_args::VehicleArgs;
+pub use process_args::{run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct LaunchArgs {

@@ -1,31 +1,30 @@
-//! Options the vehicle processes (sim, sampler, vsi, pid) share: the hub,
-//! the mission file their section comes from, and their name on the bus.
+//! How the `oberon` binary's built-in processes start: the standard flags
+//! (hub, token, name, mission), the whole mission checked as the launcher
+//! checks it, then the process's App on the framework with its section.
 
-use std::path::PathBuf;
-
-use clap::Args;
+use oberon_app::args::StandardArgs;
+use oberon_app::{App, Setup};
 
 use super::mission::{self, Mission};
-use crate::cmd::client_args::ClientArgs;
 
-#[derive(Debug, Clone, Args)]
-pub struct VehicleArgs {
-    #[command(flatten)]
-    pub client: ClientArgs,
-    /// Mission file to take settings from; default: the embedded pool trial.
-    #[arg(long, env = "OBERON_MISSION")]
-    pub mission: Option<PathBuf>,
-    /// Name on the bus (default: the subcommand's name).
-    #[arg(long)]
-    pub name: Option<String>,
-}
+/// The flags every built-in process takes.
+pub type VehicleArgs = StandardArgs;
 
-impl VehicleArgs {
-    pub fn name_or(&self, default: &str) -> String {
-        self.name.clone().unwrap_or_else(|| default.to_owned())
-    }
-
-    pub fn mission(&self) -> anyhow::Result<Mission> {
-        Ok(mission::load(self.mission.as_deref())?)
-    }
+/// Runs app `A` as `default_name` (or `--name`), its settings taken from
+/// the checked mission by `settings`.
+pub fn run_builtin<A: App>(
+    args: &VehicleArgs,
+    default_name: &str,
+    settings: impl FnOnce(&Mission) -> A::Settings,
+) -> anyhow::Result<()> {
+    let name = args.name_or(default_name);
+    let _log = crate::logging::init(&name);
+    let mission = mission::load(args.mission.as_deref())?;
+    let setup = Setup::new(args.client.options(&name)?, mission.info.time_scale);
+    crate::runtime::block_on(oberon_app::run::<A>(
+        setup,
+        settings(&mission),
+        crate::runtime::shutdown_signal(),
+    ))??;
+    Ok(())
 }

@@ -72,7 +72,7 @@ pub fn run(args: SonarArgs) -> anyhow::Result<()> {
     }
     let name = args.common.name_or("sonar");
     let _log = crate::logging::init(&name);
-    let mission = args.common.mission()?;
+    let mission = super::launch::mission::load(args.common.mission.as_deref())?;
     let backend = match args.backend.as_str() {
         "sim" => Backend::Sim {
             seed: args.seed,

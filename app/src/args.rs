@@ -1,0 +1,66 @@
+//! The standard flags of every process and client tool, each also taken
+//! from the launcher's environment: the hub, the token, the name, the
+//! mission file.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use oberon_client::Options;
+
+/// How to reach the hub.
+#[derive(Debug, Clone, Args)]
+pub struct ClientArgs {
+    /// CommHub address.
+    #[arg(long, env = "OBERON_HUB", default_value = oberon_client::DEFAULT_HUB)]
+    pub hub: String,
+    /// File holding the hub's token, when it has one.
+    #[arg(long, env = "OBERON_TOKEN_FILE")]
+    pub token_file: Option<PathBuf>,
+}
+
+impl ClientArgs {
+    /// Connection options for a process called `name`.
+    pub fn options(&self, name: &str) -> Result<Options, ArgError> {
+        let token = read_token(self.token_file.as_deref()).map_err(ArgError)?;
+        Ok(Options::new(name, &self.hub).token(token))
+    }
+}
+
+/// A standard flag's value is unusable (the message names the flag's file).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct ArgError(pub String);
+
+/// What every app takes: the hub, its name and its mission file.
+#[derive(Debug, Clone, Args)]
+pub struct StandardArgs {
+    #[command(flatten)]
+    pub client: ClientArgs,
+    /// Mission file to take settings from.
+    #[arg(long, env = "OBERON_MISSION")]
+    pub mission: Option<PathBuf>,
+    /// Name on the bus (default: the program's own).
+    #[arg(long, env = "OBERON_NAME")]
+    pub name: Option<String>,
+}
+
+impl StandardArgs {
+    pub fn name_or(&self, default: &str) -> String {
+        self.name.clone().unwrap_or_else(|| default.to_owned())
+    }
+}
+
+/// The token in `path` (trimmed); an unreadable or empty file is an error
+/// naming it.
+pub fn read_token(path: Option<&Path>) -> Result<Option<String>, String> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read token file {}: {e}", path.display()))?;
+    let token = text.trim().to_owned();
+    if token.is_empty() {
+        return Err(format!("token file {} is empty", path.display()));
+    }
+    Ok(Some(token))
+}

@@ -1,0 +1,239 @@
+//! The loop every app runs in: connect, start, then one select over the
+//! shutdown signal, the health report, the ticks, the app's own events and
+//! the inbox; at shutdown drain the inbox, stop, close the link.
+
+use std::any::Any;
+use std::future::Future;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Duration;
+
+use clap::Parser;
+use oberon_client::{Comms, Inbox, Options};
+use oberon_protocol::frame::Frame;
+use oberon_protocol::payloads::APP_STATUS;
+use serde::de::DeserializeOwned;
+use tokio::sync::mpsc;
+use tokio::time::{Instant, MissedTickBehavior};
+use tracing::Instrument;
+
+use crate::app::App;
+use crate::args::StandardArgs;
+use crate::clock::{Clock, ScaledClock};
+use crate::context::Context;
+use crate::error::AppError;
+use crate::health::Health;
+use crate::mail;
+use crate::mission;
+use crate::ticks::Timers;
+
+/// Events queued from the app's own tasks before their senders wait.
+const EVENT_QUEUE: usize = 1024;
+/// How often APP_STATUS goes out (wall time).
+const REPORT_EVERY: Duration = Duration::from_secs(1);
+
+/// What an app is started with besides its settings.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub options: Options,
+    pub clock: Arc<dyn Clock>,
+}
+
+impl Setup {
+    /// Wall time at `time_scale` mission seconds per second.
+    pub fn new(options: Options, time_scale: f64) -> Setup {
+        Setup {
+            options,
+            clock: Arc::new(ScaledClock::new(time_scale)),
+        }
+    }
+}
+
+/// Runs `A` until `shutdown` completes or a hook fails.
+pub async fn run<A: App>(
+    setup: Setup,
+    settings: A::Settings,
+    shutdown: impl Future<Output = ()>,
+) -> Result<(), AppError> {
+    let name = setup.options.name.clone();
+    let comms = Comms::connect(setup.options).await?;
+    let (events_tx, events_rx) = mpsc::channel(EVENT_QUEUE);
+    let mut ctx = Context::new(name, comms.clone(), setup.clock, events_tx);
+    let app = A::start(settings, &mut ctx).await?;
+    let mut running = Running {
+        inbox: comms.inbox(),
+        timers: Timers::default(),
+        health: Health::new(),
+        events: events_rx,
+    };
+    running.sync(&mut ctx).await?;
+    let result = running.run(app, &mut ctx, shutdown).await;
+    drop(running);
+    comms.close().await;
+    result
+}
+
+/// Parses the standard flags, reads `[app.<name>]` of the mission, and
+/// runs `A` on one thread until SIGINT or SIGTERM: a user program's `main`.
+pub fn main<A: App>(default_name: &str) -> ExitCode
+where
+    A::Settings: DeserializeOwned,
+{
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        standard: StandardArgs,
+    }
+    let args = Cli::parse().standard;
+    let name = args.name_or(default_name);
+    let _log = crate::logging::init(&name);
+    match start_main::<A>(&args, &name) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            tracing::error!("{e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn start_main<A: App>(args: &StandardArgs, name: &str) -> Result<(), AppError>
+where
+    A::Settings: DeserializeOwned,
+{
+    let in_mission = |e| AppError::Mission {
+        process: name.to_owned(),
+        source: Box::new(e),
+    };
+    let (time_scale, settings) = match &args.mission {
+        Some(path) => {
+            let text = mission::read(path).map_err(in_mission)?;
+            let file = path.display().to_string();
+            let scale = mission::time_scale(&text, &file).map_err(in_mission)?;
+            (
+                scale,
+                mission::section(&text, &file, &["app", name]).map_err(in_mission)?,
+            )
+        }
+        None => (
+            1.0,
+            mission::section("", "(no mission)", &["app", name]).map_err(in_mission)?,
+        ),
+    };
+    let options = args
+        .client
+        .options(name)
+        .map_err(|e| AppError::failed(name, e))?;
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| AppError::failed(name, format!("cannot start the tokio runtime: {e}")))?;
+    runtime.block_on(run::<A>(
+        Setup::new(options, time_scale),
+        settings,
+        crate::signal::shutdown_signal(),
+    ))
+}
+
+struct Running {
+    inbox: Inbox,
+    timers: Timers,
+    health: Health,
+    events: mpsc::Receiver<Box<dyn Any + Send>>,
+}
+
+impl Running {
+    async fn run<A: App>(
+        &mut self,
+        mut app: A,
+        ctx: &mut Context,
+        shutdown: impl Future<Output = ()>,
+    ) -> Result<(), AppError> {
+        let mut report = tokio::time::interval_at(Instant::now() + REPORT_EVERY, REPORT_EVERY);
+        report.set_missed_tick_behavior(MissedTickBehavior::Delay);
+        let scale = ctx.clock().scale();
+        tokio::pin!(shutdown);
+        while !ctx.stop {
+            tokio::select! {
+                biased;
+                _ = &mut shutdown => break,
+                _ = report.tick() => self.report(ctx).await,
+                tick = self.timers.next(scale) => {
+                    self.health.tick();
+                    let began = Instant::now();
+                    app.on_tick(ctx, tick)
+                        .instrument(tracing::debug_span!("tick", id = tick.id.0))
+                        .await?;
+                    self.health.handled(began.elapsed());
+                }
+                Some(event) = self.events.recv() => {
+                    let began = Instant::now();
+                    app.on_event(ctx, event).instrument(tracing::debug_span!("event")).await?;
+                    self.health.handled(began.elapsed());
+                }
+                frame = self.inbox.recv() => match frame {
+                    Some(frame) => self.deliver(&mut app, ctx, frame).await?,
+                    None => return Err(ctx.fail("the link to the hub is closed for good")),
+                },
+            }
+            self.sync(ctx).await?;
+        }
+        // What arrived before the stop is still handled.
+        while let Some(frame) = self.inbox.try_recv() {
+            self.deliver(&mut app, ctx, frame).await?;
+        }
+        app.on_stop(ctx).await
+    }
+
+    async fn deliver<A: App>(
+        &mut self,
+        app: &mut A,
+        ctx: &mut Context,
+        frame: Frame,
+    ) -> Result<(), AppError> {
+        match mail::sort(ctx.name(), &ctx.interests, frame) {
+            Ok(Some(mail)) => {
+                self.health.mail(self.inbox.len());
+                let began = Instant::now();
+                let span = tracing::debug_span!("mail", name = mail.name(), source = mail.source());
+                app.on_mail(ctx, &mail).instrument(span).await?;
+                self.health.handled(began.elapsed());
+            }
+            Ok(None) => {}
+            Err(e) => {
+                self.health.bad_mail();
+                ctx.warn(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// Registers the subscriptions and ticks a hook added.
+    async fn sync(&mut self, ctx: &mut Context) -> Result<(), AppError> {
+        if ctx.registered < ctx.interests.len() {
+            for interest in &ctx.interests[ctx.registered..] {
+                self.inbox.add(&interest.name, &interest.source)?;
+            }
+            ctx.registered = ctx.interests.len();
+            self.inbox.ready().await;
+        }
+        if let Some(bad) = ctx
+            .tick_periods
+            .iter()
+            .find(|p| !(p.is_finite() && **p > 0.0))
+        {
+            return Err(ctx.fail(format!("a tick period must be a positive time, not {bad}")));
+        }
+        self.timers.sync(&ctx.tick_periods, ctx.clock().as_ref());
+        Ok(())
+    }
+
+    async fn report(&mut self, ctx: &mut Context) {
+        let dropped = ctx.comms().dropped();
+        let status = self
+            .health
+            .report(&mut ctx.warnings, self.timers.wanted_rate(), dropped);
+        if let Err(e) = ctx.comms().publish(&APP_STATUS, &status).await {
+            tracing::debug!("APP_STATUS not sent: {e}");
+        }
+    }
+}
