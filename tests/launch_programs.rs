@@ -301,6 +301,41 @@ fn a_program_that_never_joins_the_hub_is_reported_and_stops_with_its_children() 
     );
 }
 
+/// The example mission's `--set`s for a test: free ports, and the Rust
+/// example as `cargo test` built it (debug, beside the oberon binary)
+/// where the mission names the release build.
+fn example_sets() -> Vec<String> {
+    let watchdog = watchdog_bin();
+    assert!(
+        watchdog.exists(),
+        "{} is missing: cargo test builds the examples",
+        watchdog.display()
+    );
+    vec![
+        "--set".into(),
+        "psd.listen=127.0.0.1:0".into(),
+        "--set".into(),
+        format!("process[6].command=[{:?}]", watchdog.display().to_string()),
+    ]
+}
+
+/// The first message `topic` from `source`, within 20 s.
+async fn first_from<T: oberon_protocol::Payload>(hub: &str, topic: &Topic<T>, source: &str) -> T {
+    let comms = Comms::connect(Options::new("first-reader", hub))
+        .await
+        .expect("connect to the launched hub");
+    let mut sub = comms.subscribe(topic).from(source);
+    sub.ready().await;
+    let value = tokio::time::timeout(Duration::from_secs(20), sub.recv())
+        .await
+        .unwrap_or_else(|_| panic!("no {} from {source} within 20 s", topic.name()))
+        .expect("the subscription ended")
+        .expect("decodes")
+        .value;
+    comms.close().await;
+    value
+}
+
 /// Waits for a HELM_NOTE from `helm` that counts headings: the Python
 /// program decoded HEADING frames and its own frames decode here.
 async fn helm_note(hub: &str, me: &str) -> String {
@@ -336,32 +371,55 @@ async fn helm_note(hub: &str, me: &str) -> String {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn the_example_mission_runs_the_suite_and_the_python_program() {
+async fn the_example_mission_runs_the_suite_the_rust_app_and_the_python_program() {
+    use oberon_protocol::payloads::{AlarmLevel, ALARM, APP_STATUS};
     let example = mission("example-own-app.toml");
-    let mut l = Launch::start(&[
-        &example,
-        "--set",
-        "psd.listen=127.0.0.1:0",
-        "--duration",
-        "8",
-    ]);
+    let mut args = vec![example];
+    args.extend(example_sets());
+    // The vehicle dives to 1 m: a 0.5 m limit makes the watchdog speak.
+    args.extend(["--set".into(), "app.watchdog.max_depth=0.5".into()]);
+    args.extend(["--duration".into(), "8".into()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let mut l = Launch::start(&args);
     l.wait_hub();
     let helm = l.wait_started("helm");
     let note = helm_note(&l.hub, "note-reader").await;
     assert!(note.contains("headings, last "), "{note}");
+    // The Rust app on the framework: its health, and its alarm.
+    let status = first_from(&l.hub, &APP_STATUS, "watchdog").await;
+    assert!(
+        status.tick_rate_wanted > 1.9,
+        "two ticks a second: {status:?}"
+    );
+    let alarm = tokio::time::timeout(Duration::from_secs(20), async {
+        loop {
+            let a = first_from(&l.hub, &ALARM, "watchdog").await;
+            if a.level == AlarmLevel::Critical {
+                return a;
+            }
+        }
+    })
+    .await
+    .expect("a critical ALARM once the vehicle is below 0.5 m");
+    assert!(
+        alarm.value > 0.5 && alarm.what.contains("limit 0.5 m"),
+        "{alarm:?}"
+    );
     let status = tokio::task::block_in_place(|| l.wait_exit(Duration::from_secs(40)));
     let out = l.stdout_text();
     assert!(status.success(), "{}", l.dump());
     // Separate OS processes, each in the summary.
     let mut pids = Vec::new();
-    for name in ["commhub", "sim", "sampler", "vsi", "pid", "psd", "helm"] {
+    for name in [
+        "commhub", "sim", "sampler", "vsi", "pid", "psd", "helm", "watchdog",
+    ] {
         let r = row(&out, name);
         assert!(r.ends_with("exited 0"), "{r}");
         pids.push(r.split_whitespace().nth(1).expect("pid").to_owned());
     }
     pids.sort();
     pids.dedup();
-    assert_eq!(pids.len(), 7, "{out}");
+    assert_eq!(pids.len(), 8, "{out}");
     assert!(row(&out, "helm").contains(&helm.to_string()), "{out}");
     let helm_out: u64 = row(&out, "helm")
         .split_whitespace()
@@ -388,15 +446,15 @@ fn psd_page(l: &mut Launch) -> (String, u16) {
 #[test]
 fn two_suites_run_side_by_side_on_ports_0() {
     let example = mission("example-own-app.toml");
-    let args = [
-        example.as_str(),
-        "--set",
-        "launch.hub=127.0.0.1:0",
-        "--set",
-        "psd.listen=127.0.0.1:0",
-        "--set",
-        "mission.duration=6",
-    ];
+    let mut args = vec![example];
+    args.extend(example_sets());
+    args.extend([
+        "--set".into(),
+        "launch.hub=127.0.0.1:0".into(),
+        "--set".into(),
+        "mission.duration=6".into(),
+    ]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
     // No --hub: the mission's [launch].hub, set to port 0, is used.
     let mut a = Launch::start_on(&args, None);
     let mut b = Launch::start_on(&args, None);
@@ -438,4 +496,51 @@ fn two_suites_run_side_by_side_on_ports_0() {
             assert!(row(&out, name).ends_with("exited 0"), "{out}");
         }
     }
+}
+
+/// Path of the Rust example as `cargo test` builds it.
+fn watchdog_bin() -> PathBuf {
+    Path::new(OBERON)
+        .parent()
+        .expect("the binary's folder")
+        .join("examples/depth_watchdog")
+}
+
+#[test]
+fn an_app_section_must_belong_to_a_process_and_the_app_checks_its_own_keys() {
+    // The launcher: [app.NAME] of no [[process]] NAME is refused at load.
+    let example = mission("example-own-app.toml");
+    let mut args = vec![example.clone()];
+    args.extend(example_sets());
+    args.extend([
+        "--set".into(),
+        "app.watchdgo.max_depth=1".into(),
+        "--check".into(),
+    ]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = launch_output(&args);
+    let err = text(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains("app.watchdgo") && err.contains("no [[process]] is named"),
+        "{err}"
+    );
+
+    // The app: a misspelt key of its own section names the file, line and key.
+    let dir = Dir::new("app-section");
+    let file = dir.write(
+        "m.toml",
+        "[mission]\nname = \"m\"\n\n[app.watchdog]\nmax_depth = 3.0\nmax_silense = 2.0\n",
+    );
+    let out = Command::new(watchdog_bin())
+        .env("OBERON_MISSION", &file)
+        .env("OBERON_NAME", "watchdog")
+        .env("OBERON_HUB", "127.0.0.1:1")
+        .output()
+        .expect("run the example");
+    let err = text(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(err.contains(&format!("{file}:6:")), "{err}");
+    assert!(err.contains("key `app.watchdog.max_silense`"), "{err}");
+    assert!(err.contains("watchdog: "), "the process is named: {err}");
 }

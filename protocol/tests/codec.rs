@@ -309,6 +309,14 @@ fn every_registered_message_round_trips_through_json() {
                 ..AppStatus::default()
             }),
         ),
+        (
+            "ALARM",
+            json(Alarm {
+                level: AlarmLevel::Critical,
+                what: "depth 3.2 m, limit 3 m".into(),
+                value: 3.2,
+            }),
+        ),
     ];
     // A message added to the table must be added here too.
     assert_eq!(samples.len(), MESSAGES.len());

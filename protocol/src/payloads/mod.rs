@@ -124,6 +124,7 @@ payload_types! {
     LoggerStatus => "LoggerStatus",
     PlaybackStatus => "PlaybackStatus",
     AppStatus => "AppStatus",
+    Alarm => "Alarm",
     KeyValues => "KeyValues",
 }
 
@@ -190,6 +191,8 @@ catalogue! {
         "Playback's position, rate and state.";
     APP_STATUS: AppStatus, from ["any"], "1 Hz",
         "A process's health: tick and message rates, handler times, inbox depth, warnings.";
+    ALARM: Alarm, from ["any"], "on event",
+        "An alarm raised by a process: how bad, what is wrong, the value.";
 }
 
 /// The payload type of a known message name.

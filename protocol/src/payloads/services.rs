@@ -121,3 +121,23 @@ pub struct AppStatus {
     /// Warnings raised over the last report, distinct, at most 8.
     pub warnings: Vec<String>,
 }
+
+/// How bad an alarm is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum AlarmLevel {
+    #[default]
+    Warning,
+    Critical,
+}
+
+/// An alarm raised by a process (a watchdog, a driver).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Alarm {
+    pub level: AlarmLevel,
+    /// What is wrong, in words.
+    pub what: String,
+    /// The value that raised it, in the unit `what` names.
+    pub value: f64,
+}

@@ -15,11 +15,13 @@ use oberon_protocol::units::de as units;
 use serde::Deserialize;
 
 use super::embedded::POOL_TRIAL;
-use super::locate::{line_col, parse_path, path_at, span_of, Seg};
+use super::locate::{parse_path, path_at, span_of, Seg};
 use super::machine::{check_machines, is_host_port, resolve_paths, MachineSpec};
 use super::overrides::{self, Override, SetArg};
 use super::process_spec::check_processes;
 pub use super::process_spec::ProcessSpec;
+pub use oberon_app::mission::MissionError;
+use oberon_app::mission::{lines, unknown_field};
 
 /// Where a mission came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -143,6 +145,10 @@ struct Document {
     #[serde(default)]
     #[allow(dead_code)]
     gpf: crate::cmd::gpf::MissionGpf,
+    /// `[app.NAME]`: the section of a user's app started as `[[process]]`
+    /// NAME; the app checks it itself when it starts (oberon-app).
+    #[serde(default)]
+    app: toml::Table,
 }
 
 /// `[mission]`.
@@ -214,40 +220,6 @@ impl Default for PsdSettings {
         }
     }
 }
-
-/// A bad mission file: where and what.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct MissionError {
-    pub file: String,
-    pub line: Option<u32>,
-    pub column: Option<u32>,
-    pub key: Option<String>,
-    /// The `--set KEY` that wrote the bad value, when one did.
-    pub set: Option<String>,
-    pub message: String,
-}
-
-impl fmt::Display for MissionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file)?;
-        if let Some(l) = self.line {
-            write!(f, ":{l}")?;
-            if let Some(c) = self.column {
-                write!(f, ":{c}")?;
-            }
-        }
-        write!(f, ": ")?;
-        match (&self.set, &self.key) {
-            (Some(set), Some(k)) if k != set => write!(f, "--set {set}: key `{k}`: ")?,
-            (Some(set), _) => write!(f, "--set {set}: ")?,
-            (None, Some(k)) => write!(f, "key `{k}`: ")?,
-            (None, None) => {}
-        }
-        write!(f, "{}", self.message)
-    }
-}
-
-impl std::error::Error for MissionError {}
 
 /// Loads the mission at `path`, or the embedded pool trial.
 pub fn load(path: Option<&Path>) -> Result<Mission, MissionError> {
@@ -334,6 +306,7 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     check_psd(&doc.psd).map_err(|(k, m)| at(format!("psd.{k}"), m))?;
     check_processes(&doc.process).map_err(|(k, m)| at(k, m))?;
     check_machines(&doc.machine).map_err(|(k, m)| at(k, m))?;
+    check_app_sections(&doc.app, &doc.process).map_err(|(k, m)| at(k, m))?;
     let mut machines = doc.machine;
     // Paths in a mission are relative to the mission file.
     let base = match &origin {
@@ -382,17 +355,26 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     })
 }
 
-/// 1-based line and column, as an error carries them.
-fn lines(text: &str, offset: usize) -> (u32, u32) {
-    let (l, c) = line_col(text, offset);
-    let cap = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
-    (cap(l), cap(c))
-}
-
-/// "unknown field `x`, expected ..." names the key even without a span.
-fn unknown_field(message: &str) -> Option<String> {
-    let rest = message.split("unknown field `").nth(1)?;
-    Some(rest.split('`').next()?.to_owned())
+/// Every `[app.NAME]` belongs to a `[[process]]` NAME: a misspelt name
+/// would otherwise leave the app on its defaults without a word.
+fn check_app_sections(
+    app: &toml::Table,
+    processes: &[ProcessSpec],
+) -> Result<(), (String, String)> {
+    for (name, value) in app {
+        if !processes.iter().any(|p| p.name.get_ref() == name) {
+            return Err((
+                format!("app.{name}"),
+                format!(
+                    "no [[process]] is named {name:?}: an [app.NAME] section is NAME's settings"
+                ),
+            ));
+        }
+        if !value.is_table() {
+            return Err((format!("app.{name}"), "must be a table".into()));
+        }
+    }
+    Ok(())
 }
 
 fn check_info(m: &MissionInfo) -> Result<(), (&'static str, String)> {
