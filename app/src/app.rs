@@ -2,6 +2,8 @@
 
 use std::any::Any;
 
+use oberon_client::Options;
+
 use crate::context::Context;
 use crate::error::AppError;
 use crate::mail::Mail;
@@ -11,11 +13,19 @@ use crate::ticks::Tick;
 /// one loop: `start` once; then `on_mail` for every subscribed message in
 /// the hub's order, `on_tick` for every tick and `on_event` for what the
 /// app's own tasks send; `on_stop` once the inbox has drained at shutdown.
-/// A hook that returns an error ends the app with that error.
+/// A hook that returns an error ends the app with that error. At shutdown
+/// the inbox drains first: everything the hub routed to the app before the
+/// signal is handled (a ping to the hub marks the end), then `on_stop`.
 #[allow(async_fn_in_trait)] // apps run on one thread: no Send bound wanted
 pub trait App: Sized {
     /// The app's mission section, already parsed and checked.
     type Settings;
+
+    /// Adjusts the connection before it is made (a larger queue at the hub
+    /// for an app that must not lose a burst, say).
+    fn options(options: Options) -> Options {
+        options
+    }
 
     /// Sets up subscriptions (`ctx.subscribe`) and ticks (`ctx.every`).
     async fn start(settings: Self::Settings, ctx: &mut Context) -> Result<Self, AppError>;

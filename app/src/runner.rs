@@ -29,6 +29,8 @@ use crate::ticks::Timers;
 
 /// Events queued from the app's own tasks before their senders wait.
 const EVENT_QUEUE: usize = 1024;
+/// Longest wait for the hub at shutdown to learn what it had routed.
+const DRAIN_WAIT: Duration = Duration::from_secs(2);
 /// How often APP_STATUS goes out (wall time).
 const REPORT_EVERY: Duration = Duration::from_secs(1);
 
@@ -56,7 +58,7 @@ pub async fn run<A: App>(
     shutdown: impl Future<Output = ()>,
 ) -> Result<(), AppError> {
     let name = setup.options.name.clone();
-    let comms = Comms::connect(setup.options).await?;
+    let comms = Comms::connect(A::options(setup.options)).await?;
     let (events_tx, events_rx) = mpsc::channel(EVENT_QUEUE);
     let mut ctx = Context::new(name, comms.clone(), setup.clock, events_tx);
     let app = A::start(settings, &mut ctx).await?;
@@ -177,11 +179,35 @@ impl Running {
             }
             self.sync(ctx).await?;
         }
-        // What arrived before the stop is still handled.
-        while let Some(frame) = self.inbox.try_recv() {
-            self.deliver(&mut app, ctx, frame).await?;
-        }
+        self.drain(&mut app, ctx).await?;
         app.on_stop(ctx).await
+    }
+
+    /// Handles what the hub routed to the app before now: everything ahead
+    /// of the answer to a ping. Bounded under a flood: what arrives after
+    /// the answer is not waited for.
+    async fn drain<A: App>(&mut self, app: &mut A, ctx: &mut Context) -> Result<(), AppError> {
+        let comms = ctx.comms().clone();
+        let barrier = comms.barrier(DRAIN_WAIT);
+        tokio::pin!(barrier);
+        loop {
+            tokio::select! {
+                biased;
+                _ = &mut barrier => break,
+                frame = self.inbox.recv() => match frame {
+                    Some(frame) => self.deliver(app, ctx, frame).await?,
+                    None => return Ok(()),
+                },
+            }
+        }
+        // Frames ahead of the answer are queued before it completes.
+        for _ in 0..self.inbox.len() {
+            match self.inbox.try_recv() {
+                Some(frame) => self.deliver(app, ctx, frame).await?,
+                None => break,
+            }
+        }
+        Ok(())
     }
 
     async fn deliver<A: App>(

@@ -122,6 +122,9 @@ fn decode_exact<T: Payload>(h: &HeaderRef<'_>, payload: &[u8]) -> Result<T, GpfE
 }
 
 impl Feed {
+    /// The messages the feed reads on the bus (SIM_TRUTH and SIM_WORLD only offline).
+    pub const INPUTS: &'static [&'static str] = &["LANDMARK_OBS", "HEADING", "THRUSTER_CMD"];
+
     /// A feed with `cfg`; `initial` overrides the AMF's initial pose `[x, y, psi]`;
     /// with `record` the mapper keeps its [`History`] (for figures).
     pub fn new(cfg: FeedConfig, initial: Option<[f64; 3]>, record: bool) -> Result<Self, GpfError> {

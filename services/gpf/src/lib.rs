@@ -21,8 +21,8 @@
 //! - what the suite's bus messages (LANDMARK_OBS, HEADING, THRUSTER_CMD) mean to the
 //!   mapper, in [`feed`]: shared by the bus process and `oberon map run` over a log, so
 //!   that both compute the same maps from the same messages;
-//! - the bus process [`process::run`] (`run(config, shutdown)`), which drives the
-//!   [`feed`] and publishes MAP_RELATIVE, MAP_ABSOLUTE and VEHICLE_POSE for both
+//! - the bus process [`process::Gpf`], an app on the framework (`oberon-app`), which
+//!   drives the [`feed`] and publishes MAP_RELATIVE, MAP_ABSOLUTE and VEHICLE_POSE for both
 //!   filters.
 //!
 //! What it must not do: the [`process`] module is the only part that talks to the bus

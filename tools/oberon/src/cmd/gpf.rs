@@ -1,15 +1,15 @@
 //! `oberon gpf`: the mapper process (GPF and AMF side by side) on the bus.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::Context;
 use clap::{Args, ValueEnum};
+use oberon_app::mission;
 use oberon_gpf::offline::{OfflineConfig, SeedPolicy};
-use oberon_gpf::process::{run as run_process, ProcessConfig};
+use oberon_gpf::process::Gpf;
 use oberon_gpf::{FeedConfig, LabelPolicy, LoopRule, SchedulePolicy};
 use serde::Deserialize;
 
-use super::client_args::ClientArgs;
+use super::launch::{run_builtin, VehicleArgs};
 
 /// How the sensor's landmark labels are used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -29,22 +29,17 @@ impl From<Labels> for LabelPolicy {
     }
 }
 
+/// The mission (`--mission`, default: the embedded pool trial) sets the labels, the
+/// seed, the loop rule, the projection schedule and the vehicle's start in its
+/// optional `[gpf]` table (else the start is `[pid.helm].start`).
 #[derive(Debug, Args)]
 pub struct GpfArgs {
     #[command(flatten)]
-    pub client: ClientArgs,
-    /// Process name on the bus.
-    #[arg(long, default_value = "gpf")]
-    pub name: String,
+    pub common: VehicleArgs,
     /// Landmark labels: trust them (the default), or ignore them and associate by NIS
     /// gating. Overrides the mission's `labels`.
     #[arg(long, value_enum)]
     pub labels: Option<Labels>,
-    /// Mission file (TOML; default: the embedded pool trial). Its optional `[gpf]`
-    /// table sets the labels, the seed, the loop rule, the projection schedule and the
-    /// vehicle's start (else the start is `[pid.helm].start`); other tables are ignored.
-    #[arg(long, env = "OBERON_MISSION")]
-    pub mission: Option<PathBuf>,
 }
 
 /// The `[gpf]` table of a mission file. Every key is optional.
@@ -80,64 +75,29 @@ pub struct MissionSeed {
     pub var: f64,
 }
 
-#[derive(Debug, Default, Deserialize)]
-struct MissionFile {
-    #[serde(default)]
-    mission: Option<MissionInfo>,
-    #[serde(default)]
-    gpf: Option<MissionGpf>,
-    #[serde(default)]
-    pid: Option<MissionPid>,
-}
-
-/// Only `[mission].time_scale` (the launcher checks the rest).
-#[derive(Debug, Default, Deserialize)]
-struct MissionInfo {
-    #[serde(default)]
-    time_scale: Option<f64>,
-}
-
 /// Only `[pid.helm].start`, the dead-reckoning origin the mission states.
-#[derive(Debug, Default, Deserialize)]
-struct MissionPid {
-    #[serde(default)]
-    helm: Option<MissionHelm>,
-}
-
 #[derive(Debug, Default, Deserialize)]
 struct MissionHelm {
     #[serde(default)]
     start: Option<[f64; 2]>,
 }
 
-/// Parses the `[gpf]` table of a mission's text (absent: defaults); the start falls
-/// back to `[pid.helm].start`. `origin` names the file in errors.
+/// Parses the `[gpf]` table of a mission's text (absent: defaults) and its checked
+/// time scale; the start falls back to `[pid.helm].start`. `origin` names the file in
+/// errors, which carry its line and key.
 pub fn parse_mission(text: &str, origin: &str) -> anyhow::Result<MissionGpf> {
-    let m: MissionFile =
-        toml::from_str(text).with_context(|| format!("gpf: bad mission file {origin}"))?;
-    let mut g = m.gpf.unwrap_or_default();
-    g.time_scale = m.mission.and_then(|i| i.time_scale);
+    let mut g: MissionGpf = mission::section(text, origin, &["gpf"])?;
+    g.time_scale = Some(mission::time_scale(text, origin)?);
     if g.start.is_none() {
-        g.start = m.pid.and_then(|p| p.helm).and_then(|h| h.start);
+        g.start = mission::section::<MissionHelm>(text, origin, &["pid", "helm"])?.start;
     }
     Ok(g)
 }
 
-/// Reads the `[gpf]` table of `path`.
-pub fn read_mission(path: &Path) -> anyhow::Result<MissionGpf> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("gpf: cannot read mission file {}", path.display()))?;
-    parse_mission(&text, &path.display().to_string())
-}
-
 /// Applies a mission's `[gpf]` table and its time scale to `cfg`.
 pub fn apply_mission_feed(cfg: &mut FeedConfig, m: &MissionGpf, file: &Path) -> anyhow::Result<()> {
+    // Checked by `parse_mission` as the launcher checks it.
     if let Some(s) = m.time_scale {
-        anyhow::ensure!(
-            s.is_finite() && s > 0.0,
-            "{}: [mission] time_scale: must be > 0",
-            file.display()
-        );
         cfg.time_scale = s;
     }
     apply_mission(&mut cfg.mapper, m, file)
@@ -202,30 +162,14 @@ pub fn apply_mission(cfg: &mut OfflineConfig, m: &MissionGpf, file: &Path) -> an
 }
 
 pub fn run(args: GpfArgs) -> anyhow::Result<()> {
-    let _log = crate::logging::init(&args.name);
-    let opts = args.client.options(&args.name)?;
-    let mut cfg = ProcessConfig::new(opts);
-    match &args.mission {
-        Some(path) => {
-            let m = read_mission(path)?;
-            apply_mission_feed(&mut cfg.feed, &m, path)?;
+    run_builtin::<Gpf>(&args.common, "gpf", |m| {
+        let origin = m.origin.to_string();
+        let mut feed = FeedConfig::default();
+        let g = parse_mission(&m.effective, &origin)?;
+        apply_mission_feed(&mut feed, &g, Path::new(&origin))?;
+        if let Some(l) = args.labels {
+            feed.mapper.association.labels = l.into();
         }
-        None => {
-            let origin = "missions/pool-trial.toml (embedded)";
-            let m = parse_mission(super::launch::embedded::POOL_TRIAL, origin)?;
-            apply_mission_feed(&mut cfg.feed, &m, Path::new(origin))?;
-        }
-    }
-    if let Some(l) = args.labels {
-        cfg.feed.mapper.association.labels = l.into();
-    }
-    let summary = crate::runtime::block_on(run_process(cfg, crate::runtime::shutdown_signal()))??;
-    tracing::info!(
-        "gpf: {} observations, {} projections, {} messages published, {} skipped",
-        summary.observations,
-        summary.projections,
-        summary.published,
-        summary.rejected
-    );
-    Ok(())
+        Ok(feed)
+    })
 }

@@ -11,5 +11,5 @@ pub struct SamplerArgs {
 }
 
 pub fn run(args: SamplerArgs) -> anyhow::Result<()> {
-    run_builtin::<oberon_sampler::Sampler>(&args.common, "sampler", |m| m.sampler.clone())
+    run_builtin::<oberon_sampler::Sampler>(&args.common, "sampler", |m| Ok(m.sampler.clone()))
 }

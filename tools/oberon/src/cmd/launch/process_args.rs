@@ -15,15 +15,16 @@ pub type VehicleArgs = StandardArgs;
 pub fn run_builtin<A: App>(
     args: &VehicleArgs,
     default_name: &str,
-    settings: impl FnOnce(&Mission) -> A::Settings,
+    settings: impl FnOnce(&Mission) -> anyhow::Result<A::Settings>,
 ) -> anyhow::Result<()> {
     let name = args.name_or(default_name);
     let _log = crate::logging::init(&name);
     let mission = mission::load(args.mission.as_deref())?;
+    let settings = settings(&mission).map_err(|e| anyhow::anyhow!("{name}: {e:#}"))?;
     let setup = Setup::new(args.client.options(&name)?, mission.info.time_scale);
     crate::runtime::block_on(oberon_app::run::<A>(
         setup,
-        settings(&mission),
+        settings,
         crate::runtime::shutdown_signal(),
     ))??;
     Ok(())
