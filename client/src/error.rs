@@ -32,6 +32,21 @@ pub enum ConnectError {
         hub: String,
         secs: u64,
     },
+    /// TLS with the hub failed; `reason` says why in plain words.
+    #[error("{name}: TLS with the hub at {hub} failed: {reason}")]
+    Tls {
+        name: String,
+        hub: String,
+        reason: String,
+    },
+    /// The TLS files or settings cannot be used.
+    #[error("{name}: TLS settings for the hub at {hub}")]
+    TlsSetup {
+        name: String,
+        hub: String,
+        #[source]
+        source: crate::pem::TlsError,
+    },
     #[error("bad process name {0:?}: must be [a-z0-9_-]{{1,32}}")]
     BadName(String),
 }

@@ -24,14 +24,19 @@ mod link;
 pub mod net;
 mod options;
 mod outbox;
+pub mod pem;
 pub mod reader;
+pub mod stream;
 mod subscription;
+pub mod tls;
 mod zenoh_config;
 mod zenoh_link;
 
 pub use error::{ConnectError, PublishError, RecvError};
 pub use options::{Options, ZenohOptions, DEFAULT_HUB};
+pub use pem::TlsError;
 pub use subscription::{Message, RawMessage, RawSubscription, Subscription};
+pub use tls::TlsOptions;
 pub use zenoh_config::{
     check_users_file, describe_security, read_password, zenoh_config, ZenohAuth, ZenohConfigError,
     ZenohNet, ZenohTls,
@@ -81,6 +86,8 @@ struct SubEntry {
 #[derive(Debug)]
 pub(crate) struct Inner {
     opts: Options,
+    /// `opts.tls` loaded once, for every (re)connect.
+    tls: Option<tls::Connector>,
     outbox: Outbox,
     subs: Mutex<Vec<SubEntry>>,
     subs_version: AtomicU64,
@@ -170,8 +177,19 @@ impl Comms {
         if !is_process_name(&opts.name) {
             return Err(ConnectError::BadName(opts.name));
         }
+        let tls = match (&opts.tls, &opts.zenoh) {
+            (Some(t), None) => Some(tls::Connector::new(t, &opts.hub).map_err(|source| {
+                ConnectError::TlsSetup {
+                    name: opts.name.clone(),
+                    hub: opts.hub.clone(),
+                    source,
+                }
+            })?),
+            _ => None,
+        };
         let (events, _) = broadcast::channel(256);
         let inner = Arc::new(Inner {
+            tls,
             outbox: Outbox::new(opts.outbox_bytes),
             opts,
             subs: Mutex::new(Vec::new()),

@@ -7,12 +7,11 @@ use std::time::Duration;
 
 use bytes::BytesMut;
 use tokio::io::AsyncWriteExt;
-use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
 
 use crate::error::ConnectError;
-use crate::net::write_all_shared;
 use crate::reader::{FrameReader, ReadError};
+use crate::stream::{ReadSide, Stream, WriteSide};
 use crate::{CommsEvent, Inner};
 use oberon_protocol::control::{Control, Hello, HelloReply};
 use oberon_protocol::frame::Frame;
@@ -20,9 +19,10 @@ use oberon_protocol::glob::glob_match;
 
 /// A connection to the hub after its handshake, with anything the hub sent
 /// after its welcome already in the reader's buffer.
-pub(crate) type HubStream = FrameReader<TcpStream>;
+pub(crate) type HubStream = FrameReader<Stream>;
 
-/// Opens a TCP connection and completes the handshake.
+/// Opens a TCP connection (TLS from its first byte when configured) and
+/// completes the handshake.
 pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> {
     let opts = &inner.opts;
     let io_err = |source| ConnectError::Io {
@@ -32,8 +32,19 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
     };
     let timeout = opts.handshake_timeout;
     let attempt = async {
-        let mut stream = TcpStream::connect(&opts.hub).await.map_err(io_err)?;
-        stream.set_nodelay(true).map_err(io_err)?;
+        let tcp = TcpStream::connect(&opts.hub).await.map_err(io_err)?;
+        tcp.set_nodelay(true).map_err(io_err)?;
+        let tls_err = |tls: &crate::tls::Connector, e: &std::io::Error| ConnectError::Tls {
+            name: opts.name.clone(),
+            hub: opts.hub.clone(),
+            reason: tls.explain(e),
+        };
+        let mut stream = match &inner.tls {
+            Some(tls) => Stream::Tls(Box::new(
+                tls.connect(tcp).await.map_err(|e| tls_err(tls, &e))?,
+            )),
+            None => Stream::Plain(tcp),
+        };
         let hello = Hello {
             name: opts.name.clone(),
             version: env!("CARGO_PKG_VERSION").to_owned(),
@@ -51,16 +62,29 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
                 hub: opts.hub.clone(),
                 reason: e.to_string(),
             })?;
-        stream.write_all(&out).await.map_err(io_err)?;
+        let written = async {
+            stream.write_all(&out).await?;
+            stream.flush().await
+        };
+        match (written.await, &inner.tls) {
+            (Ok(()), _) => {}
+            (Err(e), Some(tls)) => return Err(tls_err(tls, &e)),
+            (Err(e), None) => return Err(io_err(e)),
+        }
         let mut reader = FrameReader::new(stream, opts.max_frame);
         // The whole handshake is bounded by `timeout` below.
         let frame = reader
             .read_frame(timeout)
             .await
-            .map_err(|e| ConnectError::Handshake {
-                name: opts.name.clone(),
-                hub: opts.hub.clone(),
-                reason: format!("during the handshake: {e}"),
+            .map_err(|e| match (e, &inner.tls) {
+                // Over TLS a refused client certificate shows up here, as an
+                // alert in place of the hub's answer.
+                (ReadError::Io(e), Some(tls)) => tls_err(tls, &e),
+                (e, _) => ConnectError::Handshake {
+                    name: opts.name.clone(),
+                    hub: opts.hub.clone(),
+                    reason: format!("during the handshake: {e}"),
+                },
             })?;
         let reply = HelloReply::decode(&frame).map_err(|e| ConnectError::Handshake {
             name: opts.name.clone(),
@@ -98,26 +122,29 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
 /// Runs reader and writer until either ends; returns why the link broke.
 pub(crate) async fn run(inner: Arc<Inner>, stream: HubStream) -> String {
     let (stream, read_ahead) = stream.into_parts();
-    let (read_half, write_half) = stream.into_split();
+    let (read_half, mut write_half) = stream.into_split();
     let reader = FrameReader::with_buffer(read_half, read_ahead, inner.opts.max_frame);
-    let write_half = Arc::new(write_half);
-    inner.outbox.attach(write_half.clone());
+    inner.outbox.attach(write_half.direct());
     let reason = tokio::select! {
         reason = read_loop(&inner, reader) => reason,
-        reason = write_loop(&inner, &write_half) => reason,
+        reason = write_loop(&inner, &mut write_half) => reason,
         _ = inner.shutdown_signal() => "closed by this process".into(),
     };
     inner.outbox.detach();
+    if inner.is_shut_down() {
+        // TLS: a close_notify tells the hub this was a clean close.
+        let _ = tokio::time::timeout(Duration::from_millis(200), write_half.shutdown()).await;
+    }
     reason
 }
 
-async fn write_loop(inner: &Inner, half: &OwnedWriteHalf) -> String {
+async fn write_loop(inner: &Inner, half: &mut WriteSide) -> String {
     let mut chunk = BytesMut::with_capacity(64 * 1024);
     loop {
         if inner.outbox.take(&mut chunk).await.is_err() {
             return "closed by this process".into();
         }
-        if let Err(e) = write_all_shared(half, &chunk).await {
+        if let Err(e) = half.write_all(&chunk).await {
             return format!("write to hub failed: {e}");
         }
         chunk.clear();
@@ -164,7 +191,7 @@ pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame
     }
 }
 
-async fn read_loop(inner: &Inner, mut reader: FrameReader<OwnedReadHalf>) -> String {
+async fn read_loop(inner: &Inner, mut reader: FrameReader<ReadSide>) -> String {
     let mut cache = RouteCache::default();
     loop {
         loop {

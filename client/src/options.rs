@@ -72,6 +72,9 @@ pub struct Options {
     pub backoff_max: Duration,
     /// When set, the process joins zenoh directly and `hub` is unused.
     pub zenoh: Option<ZenohOptions>,
+    /// TLS on the TCP link to the hub (its CA; a client certificate for
+    /// mutual TLS); None: plain TCP, for a loopback hub.
+    pub tls: Option<crate::tls::TlsOptions>,
 }
 
 impl Options {
@@ -93,12 +96,19 @@ impl Options {
             backoff_min: Duration::from_millis(50),
             backoff_max: Duration::from_secs(2),
             zenoh: None,
+            tls: None,
         }
     }
 
     /// A process on zenoh without a hub (`hub` is ignored).
     pub fn zenoh(mut self, zenoh: ZenohOptions) -> Self {
         self.zenoh = Some(zenoh);
+        self
+    }
+
+    /// TLS to the hub (None: plain TCP).
+    pub fn tls(mut self, tls: Option<crate::tls::TlsOptions>) -> Self {
+        self.tls = tls;
         self
     }
 

@@ -149,10 +149,11 @@ impl Outbox {
         Ok(seq)
     }
 
-    /// Gives the outbox the socket of a new link.
-    pub(crate) fn attach(&self, socket: Arc<OwnedWriteHalf>) {
+    /// A new link: its socket for the direct write (None over TLS, whose
+    /// writes all go through the writer task).
+    pub(crate) fn attach(&self, socket: Option<Arc<OwnedWriteHalf>>) {
         let mut state = self.lock();
-        state.socket = Some(socket);
+        state.socket = socket;
         state.writing = false;
     }
 

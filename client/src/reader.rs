@@ -150,7 +150,13 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
                 by_deadline = true;
             }
         }
-        match tokio::time::timeout(wait, self.stream.read_buf(&mut self.buf)).await {
+        // TLS reports a close without close_notify as UnexpectedEof: still a
+        // close (frames delimit themselves, so a cut one is seen below).
+        let read = match tokio::time::timeout(wait, self.stream.read_buf(&mut self.buf)).await {
+            Ok(Err(e)) if e.kind() == io::ErrorKind::UnexpectedEof => Ok(Ok(0)),
+            other => other,
+        };
+        match read {
             Ok(Ok(0)) if self.buf.is_empty() => Err(ReadError::Closed),
             Ok(Ok(0)) => Err(ReadError::ClosedInFrame {
                 buffered: self.buf.len(),

@@ -19,9 +19,11 @@ mod queue;
 mod router;
 mod status;
 pub mod table;
+mod tls;
 
 pub use queue::{Batch, Budget, LinkQueue};
 pub use status::{Counters, RateWindow, Rates};
+pub use tls::HubTls;
 
 use std::future::Future;
 use std::net::SocketAddr;
@@ -59,6 +61,8 @@ pub struct HubConfig {
     pub replay: ReplayRule,
     /// Bridge TCP and zenoh both ways (issue 7).
     pub zenoh: Option<bridge::BridgeConfig>,
+    /// TLS on every TCP connection, from its first byte.
+    pub tls: Option<HubTls>,
 }
 
 impl Default for HubConfig {
@@ -77,6 +81,7 @@ impl Default for HubConfig {
             max_handshakes: 2048,
             replay: ReplayRule::Auto,
             zenoh: None,
+            tls: None,
         }
     }
 }
@@ -120,6 +125,8 @@ pub enum HubError {
     TokenRequired { addr: String },
     #[error("commhub: {0}")]
     Zenoh(String),
+    #[error("commhub: TLS settings")]
+    Tls(#[from] oberon_client::TlsError),
 }
 
 /// A hub bound to its address, not yet serving.
@@ -129,6 +136,7 @@ pub struct Hub {
     config: Arc<HubConfig>,
     local_addr: SocketAddr,
     zenoh: Option<zenoh::Session>,
+    tls: Option<Arc<tls::Acceptor>>,
 }
 
 impl Hub {
@@ -147,7 +155,19 @@ impl Hub {
                 addr: config.listen.clone(),
             });
         }
+        // The files are read before the port is taken: a bad one fails here.
+        let tls = match &config.tls {
+            Some(t) => Some(Arc::new(tls::Acceptor::new(t)?)),
+            None => None,
+        };
         let listener = TcpListener::bind(&addrs[..]).await.map_err(bind_err)?;
+        if tls.is_none() && addrs.iter().any(|a| !a.ip().is_loopback()) {
+            tracing::warn!(
+                listen = %config.listen,
+                "listening off loopback without TLS: the token and every message travel in \
+                 clear; give --tls-cert and --tls-key"
+            );
+        }
 
         let local_addr = listener.local_addr().map_err(bind_err)?;
         let zenoh = match &config.zenoh {
@@ -159,6 +179,7 @@ impl Hub {
             config: Arc::new(config),
             local_addr,
             zenoh,
+            tls,
         })
     }
 
@@ -207,6 +228,7 @@ impl Hub {
                             config: self.config.clone(),
                             events: events_tx.clone(),
                             budget: budget.clone(),
+                            tls: self.tls.clone(),
                         };
                         tokio::spawn(link::serve(stream, context, pass));
                     }

@@ -6,29 +6,30 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bytes::BytesMut;
-use oberon_client::net::write_all_shared;
 use oberon_client::reader::{FrameReader, ReadError};
+use oberon_client::stream::{ReadSide, WriteSide};
 use oberon_protocol::control::{
     Control, HandshakeError, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME, MAX_TOKEN_LEN,
     MAX_VERSION_LEN,
 };
 use oberon_protocol::frame::Frame;
 use oberon_protocol::names::{is_process_name, printable, HUB_SOURCE, MAX_PROCESS_NAME};
-use tokio::io::AsyncWriteExt;
-use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
 use tokio::sync::{mpsc, oneshot};
+use tokio::time::Instant;
 
 use crate::events::Event;
 use crate::gates::Pass;
 use crate::queue::{Batch, Budget, LinkQueue};
 use crate::table::LinkId;
+use crate::tls::{Acceptor, Refusal};
 use crate::{HubConfig, ReplayRule};
 
 /// Frames of at least this size are written straight from their buffer.
 const DIRECT_WRITE: usize = 16 * 1024;
 /// Small frames are coalesced into writes of about this size.
 const COALESCE: usize = 256 * 1024;
+/// From the TCP accept to the hello read: the TLS handshake included.
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(5);
 
 /// What every link task shares.
@@ -36,6 +37,7 @@ pub(crate) struct Context {
     pub config: Arc<HubConfig>,
     pub events: mpsc::Sender<Event>,
     pub budget: Arc<Budget>,
+    pub tls: Option<Arc<Acceptor>>,
 }
 
 pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
@@ -43,7 +45,9 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         config,
         events,
         budget,
+        tls,
     } = context;
+    let deadline = Instant::now() + HANDSHAKE_TIMEOUT;
     let address = stream
         .peer_addr()
         .map(|a| a.to_string())
@@ -51,6 +55,28 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
     if let Err(e) = stream.set_nodelay(true) {
         tracing::warn!(%address, "cannot set TCP_NODELAY: {e}");
     }
+    let stream =
+        match tokio::time::timeout_at(deadline, crate::tls::open(stream, tls.as_deref())).await {
+            Ok(Ok(stream)) => stream,
+            Ok(Err(Refusal::Tell { stream, message })) => {
+                tracing::warn!(%address, "refused: {message}");
+                let (_, mut write_half) = stream.into_split();
+                return refuse(&mut write_half, RefuseReason::BadHello, message).await;
+            }
+            Ok(Err(Refusal::Close(message))) => {
+                tracing::warn!(%address, "refused: {message}");
+                return;
+            }
+            Err(_) => {
+                let what = if tls.is_some() {
+                    "TLS handshake"
+                } else {
+                    "hello"
+                };
+                tracing::warn!(%address, "no {what} within {} s", HANDSHAKE_TIMEOUT.as_secs());
+                return;
+            }
+        };
     let (read_half, mut write_half) = stream.into_split();
     // The hello is read under its own small limit, so that the buffer
     // never grows past a few KiB before the peer is known.
@@ -60,7 +86,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         MAX_HELLO_FRAME,
     )
     .with_frame_deadline(config.frame_deadline);
-    let hello = match tokio::time::timeout(HANDSHAKE_TIMEOUT, read_hello(&mut reader)).await {
+    let hello = match tokio::time::timeout_at(deadline, read_hello(&mut reader)).await {
         Ok(Ok(hello)) => hello,
         Ok(Err((reason, message))) => {
             tracing::warn!(%address, "refused: {message}");
@@ -117,14 +143,16 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         Ok(()) => write_half.write_all(&out).await.map_err(|e| e.to_string()),
         Err(e) => Err(e.to_string()),
     };
-    let write_half = Arc::new(write_half);
     let (reason, incident) = match written {
         Err(e) => (format!("cannot send welcome: {e}"), false),
         Ok(()) => {
-            queue.attach(write_half.clone());
+            // Over TLS every write goes through the writer task.
+            if let Some(direct) = write_half.direct() {
+                queue.attach(direct);
+            }
             tokio::select! {
                 r = read_loop(link, reader, &config, &events) => r,
-                r = write_loop(&queue, &write_half) => (r, false),
+                r = write_loop(&queue, &mut write_half) => (r, false),
             }
         }
     };
@@ -138,7 +166,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         .await;
 }
 
-async fn refuse(write_half: &mut OwnedWriteHalf, reason: RefuseReason, message: String) {
+async fn refuse(write_half: &mut WriteSide, reason: RefuseReason, message: String) {
     let mut out = BytesMut::new();
     if (HelloReply::Refused { reason, message })
         .encode(&mut out)
@@ -146,13 +174,13 @@ async fn refuse(write_half: &mut OwnedWriteHalf, reason: RefuseReason, message: 
     {
         let _ = write_half.write_all(&out).await;
     }
-    let _ = write_half.shutdown().await;
+    write_half.shutdown().await;
 }
 
-type Refusal = (RefuseReason, String);
+type Refused = (RefuseReason, String);
 
-async fn read_hello(reader: &mut FrameReader<OwnedReadHalf>) -> Result<Hello, Refusal> {
-    // The caller bounds the whole handshake by HANDSHAKE_TIMEOUT.
+async fn read_hello(reader: &mut FrameReader<ReadSide>) -> Result<Hello, Refused> {
+    // The caller bounds the whole handshake by its deadline.
     let frame = match reader.read_frame(HANDSHAKE_TIMEOUT).await {
         Ok(frame) => frame,
         Err(ReadError::Closed) => {
@@ -179,7 +207,7 @@ async fn read_hello(reader: &mut FrameReader<OwnedReadHalf>) -> Result<Hello, Re
     })
 }
 
-fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refusal> {
+fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refused> {
     if hello
         .token
         .as_ref()
@@ -240,7 +268,7 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 /// whether it was a protocol error.
 async fn read_loop(
     link: LinkId,
-    mut reader: FrameReader<OwnedReadHalf>,
+    mut reader: FrameReader<ReadSide>,
     config: &HubConfig,
     events: &mpsc::Sender<Event>,
 ) -> (String, bool) {
@@ -278,7 +306,7 @@ async fn read_loop(
     }
 }
 
-async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
+async fn write_loop(queue: &LinkQueue, write_half: &mut WriteSide) -> String {
     let mut batch = Batch::default();
     let mut out = BytesMut::with_capacity(COALESCE);
     loop {
@@ -286,7 +314,7 @@ async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
             return reason;
         }
         if let Some(tail) = batch.partial.take() {
-            if let Err(e) = write_all_shared(write_half, &tail).await {
+            if let Err(e) = write_half.write_all(&tail).await {
                 return format!("write failed: {e}");
             }
         }
@@ -300,7 +328,7 @@ async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
         for frame in batch.frames.drain(..) {
             let result = if frame.len() >= DIRECT_WRITE {
                 match flush(write_half, &mut out).await {
-                    Ok(()) => write_all_shared(write_half, &frame).await,
+                    Ok(()) => write_half.write_all(&frame).await,
                     Err(e) => Err(e),
                 }
             } else {
@@ -322,9 +350,9 @@ async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
     }
 }
 
-async fn flush(write_half: &OwnedWriteHalf, out: &mut BytesMut) -> std::io::Result<()> {
+async fn flush(write_half: &mut WriteSide, out: &mut BytesMut) -> std::io::Result<()> {
     if !out.is_empty() {
-        write_all_shared(write_half, out).await?;
+        write_half.write_all(out).await?;
         out.clear();
     }
     Ok(())

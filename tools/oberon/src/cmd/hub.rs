@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_hub::bridge::BridgeConfig;
-use oberon_hub::{Hub, HubConfig, ReplayRule};
+use oberon_hub::{Hub, HubConfig, HubTls, ReplayRule};
 
 #[derive(Debug, Args)]
 pub struct HubArgs {
@@ -18,6 +18,17 @@ pub struct HubArgs {
     /// File holding the token every client must present.
     #[arg(long)]
     pub token_file: Option<PathBuf>,
+    /// The hub's certificate chain (PEM, leaf first): TLS on every TCP
+    /// connection from its first byte; clients need --tls-ca.
+    #[arg(long, requires = "tls_key")]
+    pub tls_cert: Option<PathBuf>,
+    /// The private key (PEM) of --tls-cert.
+    #[arg(long, requires = "tls_cert")]
+    pub tls_key: Option<PathBuf>,
+    /// Mutual TLS: every client must present a certificate signed by this
+    /// CA (PEM).
+    #[arg(long, requires = "tls_cert")]
+    pub tls_client_ca: Option<PathBuf>,
     /// Largest frame accepted, bytes.
     #[arg(long, default_value_t = oberon_protocol::DEFAULT_MAX_FRAME)]
     pub max_frame: usize,
@@ -188,6 +199,14 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
         max_connections: args.max_connections,
         max_handshakes: args.max_handshakes,
         replay: args.replay.unwrap_or_default(),
+        tls: match (&args.tls_cert, &args.tls_key) {
+            (Some(cert), Some(key)) => Some(HubTls {
+                cert: cert.clone(),
+                key: key.clone(),
+                client_ca: args.tls_client_ca.clone(),
+            }),
+            _ => None,
+        },
         zenoh: args.zenoh.then(|| BridgeConfig {
             mode: args.zenoh_mode.clone(),
             connect: args.zenoh_connect.clone(),

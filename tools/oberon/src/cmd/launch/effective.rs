@@ -78,6 +78,7 @@ pub struct Check<'a> {
     pub programs: &'a [Option<Program>],
     pub hub: &'a str,
     pub token_file: Option<&'a Path>,
+    pub tls: Option<&'a super::link_tls::LinkTls>,
     pub log_dir: &'a Path,
     /// Mission seconds, after `--duration`.
     pub duration: Option<f64>,
@@ -93,6 +94,19 @@ impl Check<'_> {
             let _ = writeln!(o, "# --set {}", ov.raw);
         }
         let _ = writeln!(o, "# hub: {}", self.hub);
+        if let Some(t) = self.tls {
+            let mtls = if t.client_ca.is_some() {
+                ", mutual"
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                o,
+                "# hub link: TLS{mtls} (certificate {}, CA {})",
+                t.cert.display(),
+                t.ca.display()
+            );
+        }
         let scale = m.info.time_scale;
         let _ = match self.duration {
             Some(d) => writeln!(
@@ -114,6 +128,7 @@ impl Check<'_> {
         let cx = Cx {
             hub: self.hub,
             token_file: self.token_file,
+            tls: self.tls,
             mission_path: mission_file,
             mission_file,
             log_dir: self.log_dir,

@@ -3,7 +3,7 @@
 //! HUB_PROCESS_JOINED and the hub's HUB_STATUS (every second, so a join
 //! before its subscription is seen too) and reports every name it sees.
 
-use oberon_client::{Comms, Options};
+use oberon_client::{Comms, Options, TlsOptions};
 use oberon_protocol::payloads::{HUB_PROCESS_JOINED, HUB_STATUS};
 use tokio::sync::mpsc::{unbounded_channel, UnboundedReceiver, UnboundedSender};
 use tokio::task::JoinHandle;
@@ -17,11 +17,11 @@ pub struct Joins {
 
 impl Joins {
     /// Starts watching the hub at `hub`.
-    pub fn watch(hub: &str, token: Option<String>) -> Joins {
+    pub fn watch(hub: &str, token: Option<String>, tls: Option<TlsOptions>) -> Joins {
         let (tx, rx) = unbounded_channel();
         // Unique on the hub, beside the summary's `launch-PID`.
         let name = format!("launch-watch-{}", std::process::id());
-        let opts = Options::new(&name, hub).token(token);
+        let opts = Options::new(&name, hub).token(token).tls(tls);
         let task = tokio::spawn(follow(opts, tx));
         Joins { rx, task }
     }

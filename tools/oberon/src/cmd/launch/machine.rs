@@ -15,6 +15,10 @@
 //! ca = "certs/ca.pem"
 //! cert = "certs/vehicle.pem"
 //! key = "certs/vehicle.key"
+//! [machine.tls]                # TLS on the hub's TCP link (see link_tls.rs)
+//! cert = "certs/hub.pem"
+//! key = "certs/hub.key"
+//! ca = "certs/ca.pem"
 //! [machine.zenoh.auth]
 //! users_file = "secrets/users.txt"   # who may connect (user:password lines)
 //! ```
@@ -38,6 +42,9 @@ pub struct MachineSpec {
     /// The hub's token file (needed to listen off loopback).
     #[serde(default)]
     pub token_file: Option<PathBuf>,
+    /// TLS on this machine's hub link (wins over `[launch.tls]`).
+    #[serde(default)]
+    pub tls: Option<super::link_tls::LinkTls>,
     #[serde(default)]
     pub zenoh: Option<MachineZenoh>,
 }
@@ -153,6 +160,9 @@ pub fn check_machines(ms: &[MachineSpec]) -> Result<(), Invalid> {
     let is_name = oberon_protocol::names::is_process_name;
     for (i, m) in ms.iter().enumerate() {
         let key = |k: &str| format!("machine[{i}].{k}");
+        if let Some(t) = &m.tls {
+            t.check().map_err(|(k, e)| (key(&format!("tls.{k}")), e))?;
+        }
         if !is_name(&m.name) {
             return Err((
                 key("name"),
@@ -277,6 +287,9 @@ pub fn resolve_paths(ms: &mut [MachineSpec], base: &Path) {
     for m in ms {
         if let Some(t) = m.token_file.as_mut() {
             fix(t);
+        }
+        if let Some(t) = m.tls.as_mut() {
+            t.resolve(base);
         }
         let Some(z) = m.zenoh.as_mut() else { continue };
         if let Some(t) = z.tls.as_mut() {

@@ -183,6 +183,8 @@ pub struct LaunchSettings {
     /// Seconds a `command` process has to join the hub (under its name)
     /// before the launcher warns that it never did; 0: no watch.
     pub join_timeout: f64,
+    /// `[launch.tls]`: TLS on the hub's TCP link.
+    pub tls: Option<super::link_tls::LinkTls>,
 }
 
 impl Default for LaunchSettings {
@@ -193,6 +195,7 @@ impl Default for LaunchSettings {
             log_dir: "logs".into(),
             hub: None,
             join_timeout: 10.0,
+            tls: None,
         }
     }
 }
@@ -331,6 +334,10 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     let at = |key: String, message: String| locator.at(&key, message);
     check_info(&doc.mission).map_err(|(k, m)| at(format!("mission.{k}"), m))?;
     check_launch(&doc.launch).map_err(|(k, m)| at(format!("launch.{k}"), m))?;
+    if let Some(t) = &doc.launch.tls {
+        t.check()
+            .map_err(|(k, m)| at(format!("launch.tls.{k}"), m))?;
+    }
     check_psd(&doc.psd).map_err(|(k, m)| at(format!("psd.{k}"), m))?;
     check_processes(&doc.process).map_err(|(k, m)| at(k, m))?;
     check_machines(&doc.machine).map_err(|(k, m)| at(k, m))?;
@@ -348,6 +355,10 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
         base
     };
     resolve_paths(&mut machines, &base);
+    let mut launch = doc.launch;
+    if let Some(t) = launch.tls.as_mut() {
+        t.resolve(&base);
+    }
     doc.sim
         .validate()
         .map_err(|e| at(format!("sim.{}", e.key), e.message))?;
@@ -366,7 +377,7 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     Ok(Mission {
         origin,
         info: doc.mission,
-        launch: doc.launch,
+        launch,
         processes: doc.process,
         sim: doc.sim,
         sampler: doc.sampler,

@@ -9,6 +9,7 @@ mod child;
 mod effective;
 pub mod embedded;
 mod joins;
+pub mod link_tls;
 pub mod locate;
 pub mod machine;
 pub mod mission;
@@ -104,6 +105,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
+    let tls = link_tls(&mission, machine.as_ref())?;
     let hub = match (&args.hub, machine.as_ref().and_then(|m| m.hub.clone())) {
         (Some(h), _) => h.clone(),
         (None, Some(h)) => h,
@@ -119,6 +121,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
             programs: &programs,
             hub: &hub,
             token_file: token_file.as_ref().map(|(p, _)| p.as_path()),
+            tls: tls.as_ref(),
             log_dir: &log_dir,
             duration,
         };
@@ -162,6 +165,7 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         mission_path,
         mission_file,
         token_file,
+        tls,
         log_dir,
         wall_duration,
     };
@@ -175,6 +179,26 @@ pub fn run(args: LaunchArgs) -> anyhow::Result<()> {
         "{failures} process(es) of the mission failed"
     );
     Ok(())
+}
+
+/// The TLS of the hub link: the machine's table, else `[launch.tls]`; its
+/// files are read now, so that a bad one fails before anything starts.
+fn link_tls(
+    mission: &mission::Mission,
+    machine: Option<&machine::MachineSpec>,
+) -> anyhow::Result<Option<link_tls::LinkTls>> {
+    let from_machine = machine.and_then(|m| {
+        let i = mission.machines.iter().position(|x| x.name == m.name)?;
+        Some((m.tls.clone()?, format!("machine[{i}].tls")))
+    });
+    let Some((tls, key)) =
+        from_machine.or_else(|| Some((mission.launch.tls.clone()?, "launch.tls".to_owned())))
+    else {
+        return Ok(None);
+    };
+    tls.check_files()
+        .map_err(|(k, m)| mission.error_at(&format!("{key}.{k}"), m))?;
+    Ok(Some(tls))
 }
 
 /// Applies `--only NAME`: a machine runs its groups with its hub settings;

@@ -33,6 +33,8 @@ pub struct Context<'a> {
     pub hub: &'a str,
     /// The hub's token file (absolute).
     pub token_file: Option<&'a Path>,
+    /// TLS of the hub link: every process gets its CA (and client files).
+    pub tls: Option<&'a super::link_tls::LinkTls>,
     /// OBERON_MISSION for `oberon` processes: None for the embedded mission
     /// (they have it built in).
     pub mission_path: Option<&'a Path>,
@@ -66,8 +68,9 @@ impl Program {
         args
     }
 
-    /// OBERON_HUB, OBERON_NAME, OBERON_MISSION, OBERON_TOKEN_FILE (and
-    /// OBERON_LOG_DIR for a `command` with `log_dir = true`), then the
+    /// OBERON_HUB, OBERON_NAME, OBERON_MISSION, OBERON_TOKEN_FILE, the
+    /// OBERON_TLS_* files (and OBERON_LOG_DIR for a `command` with
+    /// `log_dir = true`), then the
     /// process's own `env`.
     pub fn env(&self, spec: &ProcessSpec, cx: &Context<'_>) -> Env {
         let mut env = vec![
@@ -80,6 +83,9 @@ impl Program {
             None => remove.push(key),
         };
         path("OBERON_TOKEN_FILE", cx.token_file);
+        for (key, file) in super::link_tls::LinkTls::env(cx.tls) {
+            path(key, file);
+        }
         // Another program cannot read the built-in mission: it gets the file.
         let mission = if self.oberon {
             cx.mission_path

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use std::path::PathBuf;
 use std::time::Duration;
 
-use oberon_client::{Comms, Options};
+use oberon_client::{Comms, Options, TlsOptions};
 use oberon_protocol::payloads::{HubStatus, LoggerStatus, HUB_STATUS, LOGGER_STATUS};
 
 /// What the hub (and the logger, if any) said at the end.
@@ -17,9 +17,17 @@ pub struct Fetched {
 
 /// Asks the hub for HUB_STATUS (the request `oberon status` makes) and,
 /// when a logger runs, waits briefly for its LOGGER_STATUS.
-pub async fn fetch(hub: &str, token: Option<String>, logger: bool) -> Fetched {
+pub async fn fetch(
+    hub: &str,
+    token: Option<String>,
+    tls: Option<TlsOptions>,
+    logger: bool,
+) -> Fetched {
     let name = super::super::tool_name("launch");
-    let opts = Options::new(&name, hub).reconnect(false).token(token);
+    let opts = Options::new(&name, hub)
+        .reconnect(false)
+        .token(token)
+        .tls(tls);
     let Ok(comms) = Comms::connect(opts).await else {
         return Fetched::default();
     };

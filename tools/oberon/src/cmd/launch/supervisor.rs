@@ -40,6 +40,8 @@ pub struct Plan {
     pub mission_file: Option<PathBuf>,
     /// The hub's token file (absolute) and the token in it.
     pub token_file: Option<(PathBuf, Option<String>)>,
+    /// TLS of the hub link.
+    pub tls: Option<super::link_tls::LinkTls>,
     pub log_dir: PathBuf,
     /// Wall-clock time after which the mission ends.
     pub wall_duration: Option<Duration>,
@@ -209,7 +211,8 @@ pub async fn run(
             .iter()
             .any(|s| s.pid().is_some() && s.spec.as_ref().is_some_and(|p| p.log_dir));
         let token = sup.plan.token_file.as_ref().and_then(|(_, t)| t.clone());
-        summary::fetch(&sup.hub_addr, token, logger).await
+        let tls = sup.plan.tls.as_ref().map(|t| t.client());
+        summary::fetch(&sup.hub_addr, token, tls, logger).await
     } else {
         summary::Fetched::default()
     };
@@ -255,6 +258,7 @@ impl Supervisor {
         Cx {
             hub: &self.hub_addr,
             token_file: self.plan.token_file.as_ref().map(|(p, _)| p.as_path()),
+            tls: self.plan.tls.as_ref(),
             mission_path: self.plan.mission_path.as_deref(),
             mission_file: self.plan.mission_file.as_deref(),
             log_dir: &self.plan.log_dir,
@@ -348,7 +352,8 @@ impl Supervisor {
             .any(|s| s.spec.is_some() && !s.program.oberon);
         if watched && self.plan.mission.launch.join_timeout > 0.0 {
             let token = self.plan.token_file.as_ref().and_then(|(_, t)| t.clone());
-            self.joins = Some(Joins::watch(&addr, token));
+            let tls = self.plan.tls.as_ref().map(|t| t.client());
+            self.joins = Some(Joins::watch(&addr, token, tls));
         }
         Ok(())
     }
@@ -695,11 +700,14 @@ impl Supervisor {
     }
 }
 
-/// `hub --listen ADDR [--token-file FILE]`.
+/// `hub --listen ADDR [--token-file FILE] [--tls-cert ...]`.
 fn hub_args(plan: &Plan, listen: &str) -> Vec<String> {
     let mut args = vec!["hub".into(), "--listen".into(), listen.to_owned()];
     if let Some((path, _)) = &plan.token_file {
         args.extend(["--token-file".into(), path.display().to_string()]);
+    }
+    if let Some(tls) = &plan.tls {
+        args.extend(tls.hub_args());
     }
     args.extend(plan.hub_zenoh.iter().cloned());
     args
