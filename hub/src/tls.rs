@@ -94,6 +94,9 @@ impl Acceptor {
                 "the client's certificate is not signed by the client CA {}",
                 client_ca()
             ),
+            rustls::Error::InvalidCertificate(c) => {
+                format!("the client's certificate was refused: {c:?}")
+            }
             rustls::Error::AlertReceived(
                 a @ (AlertDescription::UnknownCA
                 | AlertDescription::BadCertificate
