@@ -4,7 +4,7 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use oberon_client::{Comms, Options, ZenohOptions};
+use oberon_client::{Comms, Options, TlsOptions, ZenohOptions};
 use oberon_protocol::now_ns;
 
 use super::stats::{one_way_us, SinkReport, SINK_BATCH};
@@ -27,7 +27,8 @@ pub(crate) fn report<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
 async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result<Comms> {
     let mut opts = Options::new(name, &args.hub)
         .reconnect(false)
-        .outbox_bytes(4 << 20);
+        .outbox_bytes(4 << 20)
+        .tls(args.tls_ca.as_ref().map(TlsOptions::new));
     if args.zenoh_listen.is_some() || args.zenoh_connect.is_some() {
         let mut z = ZenohOptions::new("bench");
         z.listen = args.zenoh_listen.iter().cloned().collect();

@@ -5,6 +5,7 @@
 mod hub_roles;
 mod procs;
 pub mod stats;
+mod tls_certs;
 mod zenoh_roles;
 
 use anyhow::Context;
@@ -34,6 +35,9 @@ pub enum Transports {
     Comms,
     /// hub, zenoh, bridge and comms
     All,
+    /// hub over plain TCP and over TLS, side by side (a throwaway
+    /// certificate made with the openssl command line tool)
+    Tls,
 }
 
 impl Transports {
@@ -45,6 +49,7 @@ impl Transports {
             Transports::Bridge => &["bridge"],
             Transports::Comms => &["comms"],
             Transports::All => &["hub", "zenoh", "bridge", "comms"],
+            Transports::Tls => &["hub", "tls"],
         }
     }
 }
@@ -117,6 +122,9 @@ pub struct RoleArgs {
     /// Ticks per second (ticker).
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
+    /// TLS to the hub, checked against this CA.
+    #[arg(long)]
+    pub tls_ca: Option<std::path::PathBuf>,
 }
 
 pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
@@ -220,6 +228,22 @@ fn meeting_point(
     Ok(match transport {
         "hub" => {
             let hub = vec!["--hub".into(), children.hub(&[])?];
+            (hub.clone(), hub)
+        }
+        "tls" => {
+            let certs = tls_certs::ThrowawayCerts::make()?;
+            let (cert, key) = (
+                certs.cert.display().to_string(),
+                certs.key.display().to_string(),
+            );
+            let addr = children.hub(&["--tls-cert", &cert, "--tls-key", &key])?;
+            let hub = vec![
+                "--hub".into(),
+                addr,
+                "--tls-ca".into(),
+                certs.ca.display().to_string(),
+            ];
+            children.keep(certs);
             (hub.clone(), hub)
         }
         "bridge" => {

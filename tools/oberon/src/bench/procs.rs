@@ -11,6 +11,8 @@ use super::Role;
 #[derive(Debug, Default)]
 pub struct Children {
     procs: Vec<(String, Child, Lines<BufReader<ChildStdout>>)>,
+    /// Files the children read, removed after them.
+    certs: Option<super::tls_certs::ThrowawayCerts>,
 }
 
 impl Children {
@@ -31,6 +33,11 @@ impl Children {
         self.procs
             .push((label, child, BufReader::new(stdout).lines()));
         Ok(self.procs.len() - 1)
+    }
+
+    /// Keeps `certs` until the children are gone.
+    pub fn keep(&mut self, certs: super::tls_certs::ThrowawayCerts) {
+        self.certs = Some(certs);
     }
 
     /// Starts a hub on a free port with `extra` arguments; returns its address.
