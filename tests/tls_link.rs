@@ -522,3 +522,31 @@ fn a_client_that_never_finishes_the_tls_handshake_is_closed_at_the_deadline() {
     }
     within_secs(5, || err.contains("no TLS handshake within 5 s"));
 }
+
+#[test]
+fn a_hub_off_loopback_without_tls_warns_that_the_token_travels_in_clear() {
+    let c = certs("warn");
+    let token = s(&c.dir.write("token", TOKEN));
+    let start = |extra: &[&str]| {
+        let mut args = vec!["--listen", "0.0.0.0:0", "--token-file", &token];
+        args.extend_from_slice(extra);
+        let mut hub = Hub::start_with(&args);
+        let err = Lines::collect(hub.proc.child.stderr.take().expect("stderr"));
+        // A status round trip: the hub is past its start-up logging.
+        let port = hub.addr.rsplit(':').next().expect("port").to_owned();
+        (hub, err, format!("127.0.0.1:{port}"))
+    };
+    let (_plain, err, addr) = start(&[]);
+    let token_args = ["--token-file", token.as_str()];
+    let (ok, out) = status(&addr, &token_args);
+    assert!(ok, "{out}");
+    within_secs(5, || {
+        err.contains("the token and every message travel in clear")
+    });
+    let (cert, key) = (s(&c.hub.0), s(&c.hub.1));
+    let (_tls, err, addr) = start(&["--tls-cert", &cert, "--tls-key", &key]);
+    let ca = s(&c.ca);
+    let (ok, out) = status(&addr, &["--token-file", &token, "--tls-ca", &ca]);
+    assert!(ok, "{out}");
+    assert!(!err.contains("travel in clear"), "{}", err.text());
+}
