@@ -8,6 +8,7 @@ pub mod log;
 pub mod logger;
 pub mod map;
 pub mod msg;
+pub mod msg_gen;
 pub mod pid;
 pub mod play;
 pub mod psd;

@@ -1,4 +1,4 @@
-//! `oberon msg list|show|doc`: the message catalogue for people and
+//! `oberon msg list|show|doc|gen`: the message catalogue for people and
 //! programs (as `ros2 interface show`), and the message reference
 //! docs/messages.md generated from it. Also the name look-up the other
 //! tools share: a known name, or an error listing the nearest ones.
@@ -8,6 +8,8 @@ use std::fmt::Write as _;
 use clap::{Args, Subcommand};
 use oberon_protocol::catalogue::{self, schema};
 use oberon_protocol::payloads::MessageInfo;
+
+use super::msg_gen;
 use serde_json::{json, Value};
 
 #[derive(Debug, Args)]
@@ -33,6 +35,21 @@ pub enum MsgCommand {
     },
     /// The message reference as Markdown on stdout (docs/messages.md).
     Doc,
+    /// Generated message types for another language, written under DIR:
+    /// `gen python clients/python/oberon`, `gen cpp clients/cpp`.
+    Gen {
+        language: Language,
+        /// The folder to write into (the checked-in copies live in
+        /// clients/python/oberon and clients/cpp).
+        dir: std::path::PathBuf,
+    },
+}
+
+/// A language `msg gen` writes.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum Language {
+    Python,
+    Cpp,
 }
 
 /// The message called `name`, or an error naming the nearest known ones.
@@ -279,6 +296,13 @@ pub fn run(args: MsgArgs) -> anyhow::Result<()> {
             }
         }
         MsgCommand::Doc => print!("{}", reference_markdown()?),
+        MsgCommand::Gen { language, dir } => {
+            let files = match language {
+                Language::Python => msg_gen::python_files()?,
+                Language::Cpp => msg_gen::cpp_files()?,
+            };
+            msg_gen::write_files(&dir, &files)?;
+        }
     }
     Ok(())
 }
