@@ -6,6 +6,7 @@
 //! dependencies installed on first use; .ci/run installs it with pip too.
 
 mod common;
+mod python_support;
 mod suite_support;
 
 use std::collections::HashMap;
@@ -18,22 +19,9 @@ use common::Scratch;
 use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{PidMode, PID_STATUS};
 use oberon_protocol::Topic;
+use python_support::{python, REPO};
 use serde_json::Value;
 use suite_support::{mission, Launch, OBERON};
-
-const REPO: &str = env!("CARGO_MANIFEST_DIR");
-
-/// `python3 tests/python/SCRIPT ARGS...` with the package on its path.
-pub fn python(script: &str, args: &[&str]) -> Command {
-    common::python_with("mcap.reader", "mcap");
-    common::python_with("zstandard", "zstandard");
-    let mut cmd = Command::new("python3");
-    cmd.arg(format!("{REPO}/tests/python/{script}"))
-        .args(args)
-        .env("PYTHONPATH", format!("{REPO}/clients/python"))
-        .env("PYTHONUNBUFFERED", "1");
-    cmd
-}
 
 fn read_tree(root: &Path) -> Vec<(PathBuf, String)> {
     let mut out = Vec::new();

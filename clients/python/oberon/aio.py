@@ -9,7 +9,7 @@ import typing
 
 from . import messages as m
 from .errors import NotConnected, OberonError, ProtocolError, Refused
-from .events import Dropped
+from .events import Dropped, Message
 from .options import Options
 from .session import Session
 from .wire import FrameReader
@@ -20,12 +20,16 @@ BACKOFF_START, BACKOFF_MAX = 0.05, 2.0
 async def _open_link(options: Options, session: Session):
     host, port = options.address()
     context = options.ssl_context()
+    sock = options.socket()
+    sock.setblocking(False)
     try:
+        await asyncio.wait_for(asyncio.get_running_loop().sock_connect(sock, (host, port)), options.timeout)
         reader_stream, writer = await asyncio.wait_for(
-            asyncio.open_connection(host, port, ssl=context, server_hostname=host if context else None),
+            asyncio.open_connection(sock=sock, ssl=context, server_hostname=host if context else None),
             options.timeout,
         )
     except (OSError, asyncio.TimeoutError) as e:
+        sock.close()
         raise NotConnected(f"cannot connect to the hub at {options.hub}: {e}") from None
     try:
         writer.write(session.hello())
@@ -160,10 +164,17 @@ class AsyncClient:
                 pass
         self._writer.close()
 
+    def _evict(self) -> None:
+        """The oldest message goes; notices (Dropped, DeliveryError) stay."""
+        for i, event in enumerate(self._events):
+            if isinstance(event, Message):
+                del self._events[i]
+                self._local_drops += 1
+                return
+
     def _push(self, event) -> None:
         if len(self._events) >= self.options.queue_frames:
-            self._events.popleft()
-            self._local_drops += 1
+            self._evict()
         self._events.append(event)
         self._wake.set()
 

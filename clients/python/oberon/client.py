@@ -11,7 +11,7 @@ import typing
 
 from . import messages as m
 from .errors import NotConnected, OberonError, ProtocolError, Refused
-from .events import Dropped
+from .events import Dropped, Message
 from .options import Options
 from .session import Session
 from .wire import FrameReader
@@ -22,12 +22,14 @@ BACKOFF_START, BACKOFF_MAX = 0.05, 2.0
 def open_link(options: Options, session: Session):
     """A connected, handshaken socket and the hub's Welcome."""
     host, port = options.address()
+    raw = options.socket()
     try:
-        raw = socket.create_connection((host, port), timeout=options.timeout)
+        raw.settimeout(options.timeout)
+        raw.connect((host, port))
     except OSError as e:
+        raw.close()
         raise NotConnected(f"cannot connect to the hub at {options.hub}: {e.strerror or e}") from None
     try:
-        raw.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         context = options.ssl_context()
         sock = context.wrap_socket(raw, server_hostname=host) if context else raw
         sock.sendall(session.hello())
@@ -193,11 +195,18 @@ class Client:
         except OSError:
             pass
 
+    def _evict(self) -> None:
+        """The oldest message goes; notices (Dropped, DeliveryError) stay."""
+        for i, event in enumerate(self._events):
+            if isinstance(event, Message):
+                del self._events[i]
+                self._local_drops += 1
+                return
+
     def _push(self, event) -> None:
         with self._cond:
             if len(self._events) >= self.options.queue_frames:
-                self._events.popleft()
-                self._local_drops += 1
+                self._evict()
             self._events.append(event)
             self._cond.notify()
 

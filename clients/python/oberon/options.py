@@ -4,6 +4,7 @@ OBERON_TOKEN_FILE, OBERON_TLS_CA, OBERON_TLS_CERT, OBERON_TLS_KEY)."""
 
 import dataclasses
 import os
+import socket
 import ssl
 import typing
 
@@ -27,6 +28,7 @@ class Options:
     drop_newest: bool = False
     reconnect: bool = True
     timeout: float = 5.0  # connect, handshake, and hub silence before reconnecting
+    recv_buffer: typing.Optional[int] = None  # SO_RCVBUF in bytes (None: the kernel's autotuning)
 
     @classmethod
     def from_env(cls, name=None, hub=None, **overrides) -> "Options":
@@ -54,6 +56,16 @@ class Options:
         if not sep or not port.isdigit() or not host:
             raise OberonError(f"hub address {self.hub!r} is not HOST:PORT")
         return host.strip("[]"), int(port)
+
+    def socket(self) -> "socket.socket":
+        """A TCP socket for the hub, with TCP_NODELAY and the receive buffer asked for."""
+        host, port = self.address()
+        family = socket.AF_INET6 if ":" in host else socket.AF_INET
+        sock = socket.socket(family, socket.SOCK_STREAM)
+        sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        if self.recv_buffer:
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, self.recv_buffer)
+        return sock
 
     def ssl_context(self) -> typing.Optional[ssl.SSLContext]:
         """TLS when a CA is given: the hub's certificate must chain to it and
