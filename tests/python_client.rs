@@ -322,4 +322,31 @@ fn python_reads_a_native_log_as_log_cat_does() {
             assert_eq!(g, e, "{only:?}");
         }
     }
+    // The generated runtime's bytes are the Rust encoder's, type by type.
+    let out = python("client_reencode.py", &[log.to_str().expect("utf-8")])
+        .output()
+        .expect("python3");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: Value = serde_json::from_slice(&out.stdout).expect("summary");
+    println!("re-encoded byte for byte: {summary}");
+    for t in [
+        "SimTruth",
+        "SimWorld",
+        "Heading",
+        "SonarPing",
+        "LandmarkObs",
+        "PidStatus",
+        "MapAbsolute",
+        "HubStatus",
+        "HubProcessJoined",
+    ] {
+        assert!(
+            summary["types"][t].as_u64().unwrap_or(0) > 0,
+            "no {t}: {summary}"
+        );
+    }
 }
