@@ -11,7 +11,7 @@ mod suite_support;
 
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
@@ -19,55 +19,9 @@ use common::Scratch;
 use oberon_client::{Comms, Options};
 use oberon_protocol::payloads::{PidMode, PID_STATUS};
 use oberon_protocol::Topic;
-use python_support::{python, REPO};
+use python_support::{assert_generated_up_to_date, python, REPO};
 use serde_json::Value;
 use suite_support::{mission, Launch, OBERON};
-
-fn read_tree(root: &Path) -> Vec<(PathBuf, String)> {
-    let mut out = Vec::new();
-    let mut stack = vec![root.to_owned()];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).expect("list") {
-            let path = entry.expect("entry").path();
-            if path.is_dir() {
-                if path.file_name().is_some_and(|n| n != "__pycache__") {
-                    stack.push(path);
-                }
-            } else {
-                let text = std::fs::read_to_string(&path).expect("read");
-                out.push((path.strip_prefix(root).expect("under").to_owned(), text));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
-/// Every file `oberon msg gen LANG` writes equals the checked-in one.
-pub fn assert_generated_up_to_date(language: &str, checked_in: &str, command: &str) {
-    let scratch = Scratch::new(&format!("gen-{language}"));
-    let out = Command::new(OBERON)
-        .args(["msg", "gen", language])
-        .arg(&scratch.0)
-        .output()
-        .expect("run oberon msg gen");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let generated = read_tree(&scratch.0);
-    assert!(generated.len() >= 4, "{generated:?}");
-    for (relative, text) in &generated {
-        let path = Path::new(REPO).join(checked_in).join(relative);
-        let have = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            have == *text,
-            "{} is stale: regenerate with `cargo run -- {command}`",
-            path.display()
-        );
-    }
-}
 
 #[test]
 fn the_generated_python_is_up_to_date() {

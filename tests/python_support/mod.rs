@@ -1,14 +1,62 @@
-//! Helpers for the tests of the Python package: `python3` on a script of
-//! tests/python with clients/python on its path (the source tree, not an
-//! installed copy), its PyPI dependencies installed on first use.
+//! Helpers for the tests of the clients in other languages: `python3` on a
+//! script of tests/python with clients/python on its path (the source
+//! tree, not an installed copy), its PyPI dependencies installed on first
+//! use; a driven script; the staleness check of `oberon msg gen` output.
 #![allow(dead_code)]
 
 use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{channel, Receiver};
 use std::time::Duration;
 
 pub const REPO: &str = env!("CARGO_MANIFEST_DIR");
+
+fn read_tree(root: &Path) -> Vec<(PathBuf, String)> {
+    let mut out = Vec::new();
+    let mut stack = vec![root.to_owned()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("list") {
+            let path = entry.expect("entry").path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|n| n != "__pycache__") {
+                    stack.push(path);
+                }
+            } else {
+                let text = std::fs::read_to_string(&path).expect("read");
+                out.push((path.strip_prefix(root).expect("under").to_owned(), text));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Every file `oberon msg gen LANG` writes equals the checked-in one.
+pub fn assert_generated_up_to_date(language: &str, checked_in: &str, command: &str) {
+    let scratch = crate::common::Scratch::new(&format!("gen-{language}"));
+    let out = Command::new(crate::common::OBERON)
+        .args(["msg", "gen", language])
+        .arg(&scratch.0)
+        .output()
+        .expect("run oberon msg gen");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let generated = read_tree(&scratch.0);
+    assert!(generated.len() >= 4, "{generated:?}");
+    for (relative, text) in &generated {
+        let path = Path::new(REPO).join(checked_in).join(relative);
+        let have = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            have == *text,
+            "{} is stale: regenerate with `cargo run -- {command}`",
+            path.display()
+        );
+    }
+}
 
 /// `python3 tests/python/SCRIPT ARGS...` with the package on its path.
 pub fn python(script: &str, args: &[&str]) -> Command {
