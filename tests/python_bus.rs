@@ -124,16 +124,21 @@ async fn the_asyncio_python_client_on_a_live_hub() {
     the_python_client_on_a_live_hub("asyncio").await;
 }
 
-#[test]
-fn a_malformed_frame_from_the_hub_closes_the_link_with_an_error_naming_it() {
-    let out = python("client_bad_hub.py", &[]).output().expect("python3");
+/// The stdout of a script that must succeed.
+fn python_output(cmd: &mut Command) -> String {
+    let out = cmd.output().expect("python3");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(
         out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
+        "{text}{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = String::from_utf8_lossy(&out.stdout);
+    text
+}
+
+#[test]
+fn a_malformed_frame_from_the_hub_closes_the_link_with_an_error_naming_it() {
+    let text = python_output(&mut python("client_bad_hub.py", &[]));
     for case in [
         "length",
         "overrun",
@@ -237,19 +242,10 @@ fn the_python_client_over_tls_connects_with_the_right_ca_only() {
         "--tls-key",
         &path("hub.key"),
     ]);
-    let out = python(
+    let text = python_output(&mut python(
         "client_tls.py",
         &[&hub.addr, &path("ca.pem"), &path("wrong-ca.pem")],
-    )
-    .output()
-    .expect("python3");
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    ));
     assert!(text.contains("right CA: joined"), "{text}");
     assert!(text.contains("wrong CA: refused"), "{text}");
     drop(hub);

@@ -3,13 +3,12 @@ reader task answers pings, queues what arrives and reconnects after the
 hub goes away. `async with await oberon.aio.connect("name") as bus:`."""
 
 import asyncio
-import collections
 import itertools
 import typing
 
 from . import messages as m
 from .errors import NotConnected, OberonError, ProtocolError, Refused
-from .events import Dropped, Message
+from .inbox import Inbox
 from .options import Options
 from .session import Session
 from .wire import FrameReader
@@ -55,12 +54,10 @@ class AsyncClient:
         self.options = options
         self.session = Session(options)
         self.reconnects = 0
-        self._events = collections.deque()
-        self._local_drops = 0
+        self.inbox = Inbox(options.queue_frames)
         self._wake = asyncio.Event()
         self._connected = asyncio.Event()
         self._closed = False
-        self._error = None
         self._pongs: typing.Dict[int, asyncio.Future] = {}
         self._nonces = itertools.count(1)
         self._task = None
@@ -125,14 +122,9 @@ class AsyncClient:
         loop = asyncio.get_running_loop()
         deadline = None if timeout is None else loop.time() + timeout
         while True:
-            if self._local_drops:
-                count, self._local_drops = self._local_drops, 0
-                return Dropped(count, local=True)
-            if self._events:
-                return self._events.popleft()
-            if self._error is not None:
-                error, self._error = self._error, None
-                raise error
+            event = self.inbox.take()
+            if event is not None:
+                return event
             if self._closed:
                 raise NotConnected(f"{self.options.name}: the client is closed")
             self._wake.clear()
@@ -164,18 +156,8 @@ class AsyncClient:
                 pass
         self._writer.close()
 
-    def _evict(self) -> None:
-        """The oldest message goes; notices (Dropped, DeliveryError) stay."""
-        for i, event in enumerate(self._events):
-            if isinstance(event, Message):
-                del self._events[i]
-                self._local_drops += 1
-                return
-
     def _push(self, event) -> None:
-        if len(self._events) >= self.options.queue_frames:
-            self._evict()
-        self._events.append(event)
+        self.inbox.push(event)
         self._wake.set()
 
     async def _run(self) -> None:
@@ -183,7 +165,7 @@ class AsyncClient:
             try:
                 await self._read_until_gone()
             except ProtocolError as e:
-                self._error = e
+                self.inbox.error = e
                 self._wake.set()
             except (OSError, OberonError, asyncio.TimeoutError):
                 pass
@@ -222,7 +204,7 @@ class AsyncClient:
             try:
                 stream, writer, frames = await _open_link(self.options, self.session)
             except Refused as e:
-                self._error = e
+                self.inbox.error = e
                 self._wake.set()
             except OberonError:
                 pass

@@ -281,7 +281,7 @@ def _publish_health(ctx: Context, health: _Health) -> None:
         "ticks_per_s": float(health.ticks) / HEALTH_PERIOD,
         "handler_p50_us": times[len(times) // 2],
         "handler_max_us": times[-1],
-        "inbox_depth": len(ctx.client._events),
+        "inbox_depth": len(ctx.client.inbox),
         "mail": health.mail,
         "bad_mail": health.bad_mail,
         "warnings": ctx.warnings[-8:],

@@ -2,7 +2,6 @@
 what arrives and reconnects after the hub goes away (resubscribing);
 `recv` hands out Message, Dropped and DeliveryError in the hub's order."""
 
-import collections
 import itertools
 import socket
 import threading
@@ -11,7 +10,7 @@ import typing
 
 from . import messages as m
 from .errors import NotConnected, OberonError, ProtocolError, Refused
-from .events import Dropped, Message
+from .inbox import Inbox
 from .options import Options
 from .session import Session
 from .wire import FrameReader
@@ -57,13 +56,11 @@ class Client:
         self.options = options
         self.session = Session(options)
         self.reconnects = 0
-        self._events = collections.deque()
-        self._local_drops = 0
+        self.inbox = Inbox(options.queue_frames)
         self._cond = threading.Condition()
         self._write_lock = threading.Lock()
         self._connected = threading.Event()
         self._closed = False
-        self._error: typing.Optional[Exception] = None
         self._pongs: typing.Dict[int, threading.Event] = {}
         self._nonces = itertools.count(1)
         self._sock, self._reader = open_link(options, self.session)
@@ -147,14 +144,9 @@ class Client:
         deadline = None if timeout is None else time.monotonic() + timeout
         with self._cond:
             while True:
-                if self._local_drops:
-                    count, self._local_drops = self._local_drops, 0
-                    return Dropped(count, local=True)
-                if self._events:
-                    return self._events.popleft()
-                if self._error is not None:
-                    error, self._error = self._error, None
-                    raise error
+                event = self.inbox.take()
+                if event is not None:
+                    return event
                 if self._closed:
                     raise NotConnected(f"{self.options.name}: the client is closed")
                 left = None if deadline is None else deadline - time.monotonic()
@@ -195,24 +187,14 @@ class Client:
         except OSError:
             pass
 
-    def _evict(self) -> None:
-        """The oldest message goes; notices (Dropped, DeliveryError) stay."""
-        for i, event in enumerate(self._events):
-            if isinstance(event, Message):
-                del self._events[i]
-                self._local_drops += 1
-                return
-
     def _push(self, event) -> None:
         with self._cond:
-            if len(self._events) >= self.options.queue_frames:
-                self._evict()
-            self._events.append(event)
+            self.inbox.push(event)
             self._cond.notify()
 
     def _fail(self, error: Exception) -> None:
         with self._cond:
-            self._error = error
+            self.inbox.error = error
             self._cond.notify_all()
 
     def _run(self) -> None:
