@@ -154,7 +154,9 @@ fn a_malformed_frame_from_the_hub_closes_the_link_with_an_error_naming_it() {
     }
 }
 
-/// A CA and a hub certificate for 127.0.0.1 made with the openssl CLI.
+/// A CA, a hub certificate for 127.0.0.1 and a client certificate (CN
+/// py-tls), their files named PREFIX{ca,hub,client}.{pem,key}, made with
+/// the openssl CLI.
 fn certificates(dir: &Scratch, prefix: &str) {
     common::debian_tool("openssl", &["openssl"]);
     let run = |args: &[&str]| {
@@ -186,6 +188,11 @@ fn certificates(dir: &Scratch, prefix: &str) {
         "-out",
         &ca,
     ]);
+    let (hub_key, hub_csr, hub) = (
+        format!("{prefix}hub.key"),
+        format!("{prefix}hub.csr"),
+        format!("{prefix}hub.pem"),
+    );
     std::fs::write(dir.path("ext.cnf"), "subjectAltName=IP:127.0.0.1\n").expect("ext");
     run(&[
         "req",
@@ -195,15 +202,15 @@ fn certificates(dir: &Scratch, prefix: &str) {
         "-subj",
         "/CN=127.0.0.1",
         "-keyout",
-        "hub.key",
+        &hub_key,
         "-out",
-        "hub.csr",
+        &hub_csr,
     ]);
     run(&[
         "x509",
         "-req",
         "-in",
-        "hub.csr",
+        &hub_csr,
         "-CA",
         &ca,
         "-CAkey",
@@ -214,8 +221,59 @@ fn certificates(dir: &Scratch, prefix: &str) {
         "-extfile",
         "ext.cnf",
         "-out",
-        "hub.pem",
+        &hub,
     ]);
+    let client_key = format!("{prefix}client.key");
+    let client_csr = format!("{prefix}client.csr");
+    let client = format!("{prefix}client.pem");
+    run(&[
+        "req",
+        "-newkey",
+        "rsa:2048",
+        "-nodes",
+        "-subj",
+        "/CN=py-tls",
+        "-keyout",
+        &client_key,
+        "-out",
+        &client_csr,
+    ]);
+    run(&[
+        "x509",
+        "-req",
+        "-in",
+        &client_csr,
+        "-CA",
+        &ca,
+        "-CAkey",
+        &ca_key,
+        "-CAcreateserial",
+        "-days",
+        "2",
+        "-out",
+        &client,
+    ]);
+}
+
+#[test]
+fn the_python_tls_client_against_a_mutual_tls_listener() {
+    let dir = Scratch::new("python-tls-listener");
+    certificates(&dir, "");
+    certificates(&dir, "wrong-");
+    let text = python_output(&mut python(
+        "client_tls_listener.py",
+        &[dir.0.to_str().expect("utf-8")],
+    ));
+    assert!(text.contains("mutual: joined (hub tls listener)"), "{text}");
+    assert!(
+        text.contains("wrong-ca: refused") && text.contains("CERTIFICATE_VERIFY_FAILED"),
+        "{text}"
+    );
+    assert!(text.contains("no-client-cert: refused"), "{text}");
+    assert!(
+        text.contains("'commonName', 'py-tls'"),
+        "the listener saw the client's certificate: {text}"
+    );
 }
 
 #[test]
