@@ -23,6 +23,11 @@ import signal
 import sys
 import time
 
+# Before the package loads: a stop during start-up is a clean exit too.
+stop = []
+signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
+signal.signal(signal.SIGINT, lambda *_: stop.append(True))
+
 try:
     import oberon
 except ImportError:  # run from a checkout without `pip install ./clients/python`
@@ -35,9 +40,6 @@ def say(text):
 
 
 def main():
-    stop = []
-    signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
-    signal.signal(signal.SIGINT, lambda *_: stop.append(True))
     try:
         bus = oberon.connect(name=os.environ.get("OBERON_NAME", "helm"), version="helm.py 2")
     except oberon.OberonError as e:

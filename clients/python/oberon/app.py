@@ -183,6 +183,9 @@ def _arguments(name: str, argv):
 def run(app_class, name: str, argv=None) -> int:
     """Runs the app until SIGINT/SIGTERM; returns the exit code."""
     args = _arguments(name, argv)
+    stop = []  # a stop while starting up ends cleanly too
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
+    signal.signal(signal.SIGINT, lambda *_: stop.append(True))
     try:
         section = f"app.{args.name}"
         settings = load_settings(getattr(app_class, "Settings", None), args.mission, section)
@@ -201,9 +204,6 @@ def run(app_class, name: str, argv=None) -> int:
     except OberonError as e:
         print(f"{name}: {e}", file=sys.stderr)
         return 2
-    stop = []
-    signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
-    signal.signal(signal.SIGINT, lambda *_: stop.append(True))
     ctx = Context(client, args.name, time_scale, args.mission)
     app = app_class()
     try:
