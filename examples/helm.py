@@ -43,6 +43,8 @@ def main():
     try:
         bus = oberon.connect(name=os.environ.get("OBERON_NAME", "helm"), version="helm.py 2")
     except oberon.OberonError as e:
+        if stop:  # told to stop while joining: nothing to report
+            return
         sys.exit(f"helm.py: {e}")
     say(f"joined the hub at {bus.options.hub} as {bus.options.name} (hub {bus.session.welcome.hub_version})")
     bus.subscribe("HEADING")
