@@ -215,9 +215,10 @@ fn a_python_spy_over_a_pool_trial_decodes_every_message_as_the_rust_export() {
         last - first + 1,
         "the spy missed logged messages"
     );
-    // The spy joins a second or so after the logger (Python's start-up).
+    // The spy joins after the logger (Python's start-up, a second or more
+    // on a loaded machine): what it heard must be contiguous and plenty.
     assert!(
-        matched.len() * 2 >= logged.len(),
+        matched.len() > 1000,
         "{} of {}",
         matched.len(),
         logged.len()

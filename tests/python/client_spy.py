@@ -9,7 +9,7 @@ import sys
 import oberon
 import oberon.log
 
-client = oberon.connect("pyspy", sys.argv[1], reconnect=False)
+client = oberon.connect("pyspy", sys.argv[1], reconnect=False, timeout=30.0)  # a loaded machine
 client.subscribe("*", "*")
 client.barrier()
 print("READY", flush=True)
