@@ -161,6 +161,37 @@ namespace oberon_messages {
         static PidStatus bincodeDeserialize(std::vector<uint8_t>);
     };
 
+    struct AlarmLevel {
+
+        struct warning {
+            friend bool operator==(const warning&, const warning&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static warning bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct critical {
+            friend bool operator==(const critical&, const critical&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static critical bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        std::variant<warning, critical> value;
+
+        friend bool operator==(const AlarmLevel&, const AlarmLevel&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static AlarmLevel bincodeDeserialize(std::vector<uint8_t>);
+    };
+
+    struct Alarm {
+        oberon_messages::AlarmLevel level;
+        std::string what;
+        double value;
+
+        friend bool operator==(const Alarm&, const Alarm&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static Alarm bincodeDeserialize(std::vector<uint8_t>);
+    };
+
     struct Overflow {
 
         struct DropOldest {
@@ -359,6 +390,24 @@ namespace oberon_messages {
         friend bool operator==(const VehiclePose&, const VehiclePose&);
         std::vector<uint8_t> bincodeSerialize() const;
         static VehiclePose bincodeDeserialize(std::vector<uint8_t>);
+    };
+
+    struct AppStatus {
+        double uptime;
+        double tick_rate;
+        double tick_rate_wanted;
+        double mail_rate;
+        double handler_p50;
+        double handler_max;
+        uint32_t inbox_depth;
+        uint64_t mail;
+        uint64_t bad_mail;
+        uint64_t dropped;
+        std::vector<std::string> warnings;
+
+        friend bool operator==(const AppStatus&, const AppStatus&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static AppStatus bincodeDeserialize(std::vector<uint8_t>);
     };
 
     struct Control {
@@ -657,6 +706,238 @@ oberon_messages::AbsoluteLandmark serde::Deserializable<oberon_messages::Absolut
     obj.x = serde::Deserializable<decltype(obj.x)>::deserialize(deserializer);
     obj.y = serde::Deserializable<decltype(obj.y)>::deserialize(deserializer);
     obj.cov = serde::Deserializable<decltype(obj.cov)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const Alarm &lhs, const Alarm &rhs) {
+        if (!(lhs.level == rhs.level)) { return false; }
+        if (!(lhs.what == rhs.what)) { return false; }
+        if (!(lhs.value == rhs.value)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> Alarm::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<Alarm>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline Alarm Alarm::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<Alarm>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::Alarm>::serialize(const oberon_messages::Alarm &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.level)>::serialize(obj.level, serializer);
+    serde::Serializable<decltype(obj.what)>::serialize(obj.what, serializer);
+    serde::Serializable<decltype(obj.value)>::serialize(obj.value, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::Alarm serde::Deserializable<oberon_messages::Alarm>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::Alarm obj;
+    obj.level = serde::Deserializable<decltype(obj.level)>::deserialize(deserializer);
+    obj.what = serde::Deserializable<decltype(obj.what)>::deserialize(deserializer);
+    obj.value = serde::Deserializable<decltype(obj.value)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const AlarmLevel &lhs, const AlarmLevel &rhs) {
+        if (!(lhs.value == rhs.value)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> AlarmLevel::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<AlarmLevel>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline AlarmLevel AlarmLevel::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<AlarmLevel>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::AlarmLevel>::serialize(const oberon_messages::AlarmLevel &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.value)>::serialize(obj.value, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::AlarmLevel serde::Deserializable<oberon_messages::AlarmLevel>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::AlarmLevel obj;
+    obj.value = serde::Deserializable<decltype(obj.value)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const AlarmLevel::warning &lhs, const AlarmLevel::warning &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> AlarmLevel::warning::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<AlarmLevel::warning>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline AlarmLevel::warning AlarmLevel::warning::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<AlarmLevel::warning>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::AlarmLevel::warning>::serialize(const oberon_messages::AlarmLevel::warning &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::AlarmLevel::warning serde::Deserializable<oberon_messages::AlarmLevel::warning>::deserialize(Deserializer &deserializer) {
+    oberon_messages::AlarmLevel::warning obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const AlarmLevel::critical &lhs, const AlarmLevel::critical &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> AlarmLevel::critical::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<AlarmLevel::critical>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline AlarmLevel::critical AlarmLevel::critical::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<AlarmLevel::critical>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::AlarmLevel::critical>::serialize(const oberon_messages::AlarmLevel::critical &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::AlarmLevel::critical serde::Deserializable<oberon_messages::AlarmLevel::critical>::deserialize(Deserializer &deserializer) {
+    oberon_messages::AlarmLevel::critical obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const AppStatus &lhs, const AppStatus &rhs) {
+        if (!(lhs.uptime == rhs.uptime)) { return false; }
+        if (!(lhs.tick_rate == rhs.tick_rate)) { return false; }
+        if (!(lhs.tick_rate_wanted == rhs.tick_rate_wanted)) { return false; }
+        if (!(lhs.mail_rate == rhs.mail_rate)) { return false; }
+        if (!(lhs.handler_p50 == rhs.handler_p50)) { return false; }
+        if (!(lhs.handler_max == rhs.handler_max)) { return false; }
+        if (!(lhs.inbox_depth == rhs.inbox_depth)) { return false; }
+        if (!(lhs.mail == rhs.mail)) { return false; }
+        if (!(lhs.bad_mail == rhs.bad_mail)) { return false; }
+        if (!(lhs.dropped == rhs.dropped)) { return false; }
+        if (!(lhs.warnings == rhs.warnings)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> AppStatus::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<AppStatus>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline AppStatus AppStatus::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<AppStatus>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::AppStatus>::serialize(const oberon_messages::AppStatus &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.uptime)>::serialize(obj.uptime, serializer);
+    serde::Serializable<decltype(obj.tick_rate)>::serialize(obj.tick_rate, serializer);
+    serde::Serializable<decltype(obj.tick_rate_wanted)>::serialize(obj.tick_rate_wanted, serializer);
+    serde::Serializable<decltype(obj.mail_rate)>::serialize(obj.mail_rate, serializer);
+    serde::Serializable<decltype(obj.handler_p50)>::serialize(obj.handler_p50, serializer);
+    serde::Serializable<decltype(obj.handler_max)>::serialize(obj.handler_max, serializer);
+    serde::Serializable<decltype(obj.inbox_depth)>::serialize(obj.inbox_depth, serializer);
+    serde::Serializable<decltype(obj.mail)>::serialize(obj.mail, serializer);
+    serde::Serializable<decltype(obj.bad_mail)>::serialize(obj.bad_mail, serializer);
+    serde::Serializable<decltype(obj.dropped)>::serialize(obj.dropped, serializer);
+    serde::Serializable<decltype(obj.warnings)>::serialize(obj.warnings, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::AppStatus serde::Deserializable<oberon_messages::AppStatus>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::AppStatus obj;
+    obj.uptime = serde::Deserializable<decltype(obj.uptime)>::deserialize(deserializer);
+    obj.tick_rate = serde::Deserializable<decltype(obj.tick_rate)>::deserialize(deserializer);
+    obj.tick_rate_wanted = serde::Deserializable<decltype(obj.tick_rate_wanted)>::deserialize(deserializer);
+    obj.mail_rate = serde::Deserializable<decltype(obj.mail_rate)>::deserialize(deserializer);
+    obj.handler_p50 = serde::Deserializable<decltype(obj.handler_p50)>::deserialize(deserializer);
+    obj.handler_max = serde::Deserializable<decltype(obj.handler_max)>::deserialize(deserializer);
+    obj.inbox_depth = serde::Deserializable<decltype(obj.inbox_depth)>::deserialize(deserializer);
+    obj.mail = serde::Deserializable<decltype(obj.mail)>::deserialize(deserializer);
+    obj.bad_mail = serde::Deserializable<decltype(obj.bad_mail)>::deserialize(deserializer);
+    obj.dropped = serde::Deserializable<decltype(obj.dropped)>::deserialize(deserializer);
+    obj.warnings = serde::Deserializable<decltype(obj.warnings)>::deserialize(deserializer);
     deserializer.decrease_container_depth();
     return obj;
 }
@@ -3488,6 +3769,8 @@ template <> struct Schema<oberon_messages::HubProcessLeft> { static constexpr ui
 template <> struct Schema<oberon_messages::HubStatus> { static constexpr uint32_t id = 0xb29f60d2; static constexpr const char *name = "HubStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::LoggerStatus> { static constexpr uint32_t id = 0xff7cec39; static constexpr const char *name = "LoggerStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::PlaybackStatus> { static constexpr uint32_t id = 0x8d80d652; static constexpr const char *name = "PlaybackStatus"; static constexpr uint32_t version = 1; };
+template <> struct Schema<oberon_messages::AppStatus> { static constexpr uint32_t id = 0x6814ac12; static constexpr const char *name = "AppStatus"; static constexpr uint32_t version = 1; };
+template <> struct Schema<oberon_messages::Alarm> { static constexpr uint32_t id = 0xb56d02be; static constexpr const char *name = "Alarm"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::KeyValues> { static constexpr uint32_t id = 0xf54ad626; static constexpr const char *name = "KeyValues"; static constexpr uint32_t version = 1; };
 
 // Message names and the payload type each carries.
@@ -3513,5 +3796,7 @@ struct HUB_PROCESS_LEFT { static constexpr const char *name = "HUB_PROCESS_LEFT"
 struct HUB_STATUS { static constexpr const char *name = "HUB_STATUS"; using type = oberon_messages::HubStatus; };
 struct LOGGER_STATUS { static constexpr const char *name = "LOGGER_STATUS"; using type = oberon_messages::LoggerStatus; };
 struct PLAYBACK_STATUS { static constexpr const char *name = "PLAYBACK_STATUS"; using type = oberon_messages::PlaybackStatus; };
+struct APP_STATUS { static constexpr const char *name = "APP_STATUS"; using type = oberon_messages::AppStatus; };
+struct ALARM { static constexpr const char *name = "ALARM"; using type = oberon_messages::Alarm; };
 
 } // end of namespace oberon_catalogue

@@ -27,7 +27,7 @@ import sys
 import time
 import typing
 
-from . import catalogue
+from . import catalogue, messages
 from .client import Client
 from .errors import OberonError
 from .events import DeliveryError, Dropped, Message
@@ -226,7 +226,8 @@ def main(app_class, name: str, argv=None) -> None:
 
 class _Health:
     def __init__(self):
-        self.mail = self.bad_mail = self.ticks = 0
+        self.mail = self.bad_mail = self.ticks = self.mail_in_report = self.dropped = 0
+        self.inbox_max = 0
         self.handler_us: typing.List[float] = []
         self.next = time.monotonic() + HEALTH_PERIOD
 
@@ -254,6 +255,7 @@ def _loop(app, ctx: Context, stop) -> None:
 def _deliver(app, ctx: Context, event) -> None:
     health = getattr(ctx, "_health", None) or _Health()
     if isinstance(event, Dropped):
+        health.dropped += event.count
         ctx.warn(f"{event.count} messages lost ({'this app fell behind' if event.local else 'dropped by the hub'})")
     elif isinstance(event, DeliveryError):
         ctx.warn(f"message #{event.seq} not delivered to {event.dest}: {event.reason}")
@@ -264,6 +266,8 @@ def _deliver(app, ctx: Context, event) -> None:
             ctx.warn(f"bad mail: {event.name} from {event.source} ({event.error or f'schema {event.schema:#010x} is not {expected.type_name}'})")
             return
         health.mail += 1
+        health.mail_in_report += 1
+        health.inbox_max = max(health.inbox_max, len(ctx.client.inbox))
         _timed(health, lambda: app.on_mail(ctx, Mail(event)))
 
 
@@ -274,25 +278,21 @@ def _timed(health: _Health, call) -> None:
 
 
 def _publish_health(ctx: Context, health: _Health) -> None:
-    """APP_STATUS once a second, when this build's catalogue has it."""
+    """APP_STATUS once a second, the same report the Rust framework sends."""
     health.next += HEALTH_PERIOD
     times = sorted(health.handler_us) or [0.0]
-    stats = {
-        "ticks_per_s": float(health.ticks) / HEALTH_PERIOD,
-        "handler_p50_us": times[len(times) // 2],
-        "handler_max_us": times[-1],
-        "inbox_depth": len(ctx.client.inbox),
-        "mail": health.mail,
-        "bad_mail": health.bad_mail,
-        "warnings": ctx.warnings[-8:],
-    }
-    health.ticks, health.handler_us = 0, []
-    status = catalogue.MESSAGES.get("APP_STATUS")
-    if status is None or getattr(ctx, "_health_failed", False):
-        return
-    try:
-        wanted = {f.name for f in dataclasses.fields(status.py_type)}
-        ctx.publish("APP_STATUS", status.py_type(**{k: v for k, v in stats.items() if k in wanted}))
-    except (TypeError, ValueError) as e:
-        ctx._health_failed = True
-        ctx.warn(f"APP_STATUS not published: its fields are not the ones this package knows ({e})")
+    status = messages.AppStatus(
+        uptime=time.monotonic() - ctx._started,
+        tick_rate=float(health.ticks) / HEALTH_PERIOD,
+        tick_rate_wanted=0.0 if ctx.period is None else ctx.time_scale / ctx.period,
+        mail_rate=float(health.mail_in_report) / HEALTH_PERIOD,
+        handler_p50=times[len(times) // 2],
+        handler_max=times[-1],
+        inbox_depth=health.inbox_max,
+        mail=health.mail,
+        bad_mail=health.bad_mail,
+        dropped=health.dropped,
+        warnings=[w[:200] for w in ctx.warnings[-8:]],
+    )
+    health.ticks, health.mail_in_report, health.inbox_max, health.handler_us = 0, 0, 0, []
+    ctx.publish("APP_STATUS", status)

@@ -24,6 +24,79 @@ class AbsoluteLandmark:
         return v
 
 
+@dataclass(frozen=True)
+class Alarm:
+    level: "AlarmLevel"
+    what: str
+    value: st.float64
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, Alarm)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'Alarm':
+        v, buffer = bincode.deserialize(input, Alarm)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
+class AlarmLevel:
+    VARIANTS = []  # type: typing.Sequence[typing.Type[AlarmLevel]]
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, AlarmLevel)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'AlarmLevel':
+        v, buffer = bincode.deserialize(input, AlarmLevel)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
+@dataclass(frozen=True)
+class AlarmLevel__warning(AlarmLevel):
+    INDEX = 0  # type: int
+    pass
+
+
+@dataclass(frozen=True)
+class AlarmLevel__critical(AlarmLevel):
+    INDEX = 1  # type: int
+    pass
+
+AlarmLevel.VARIANTS = [
+    AlarmLevel__warning,
+    AlarmLevel__critical,
+]
+
+
+@dataclass(frozen=True)
+class AppStatus:
+    uptime: st.float64
+    tick_rate: st.float64
+    tick_rate_wanted: st.float64
+    mail_rate: st.float64
+    handler_p50: st.float64
+    handler_max: st.float64
+    inbox_depth: st.uint32
+    mail: st.uint64
+    bad_mail: st.uint64
+    dropped: st.uint64
+    warnings: typing.Sequence[str]
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, AppStatus)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'AppStatus':
+        v, buffer = bincode.deserialize(input, AppStatus)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
 class Control:
     VARIANTS = []  # type: typing.Sequence[typing.Type[Control]]
 
@@ -923,6 +996,8 @@ PAYLOAD_TYPES = [
     ("HubStatus", 1, 0xb29f60d2, HubStatus),
     ("LoggerStatus", 1, 0xff7cec39, LoggerStatus),
     ("PlaybackStatus", 1, 0x8d80d652, PlaybackStatus),
+    ("AppStatus", 1, 0x6814ac12, AppStatus),
+    ("Alarm", 1, 0xb56d02be, Alarm),
     ("KeyValues", 1, 0xf54ad626, KeyValues),
 ]
 
@@ -950,4 +1025,6 @@ MESSAGES = [
     ("HUB_STATUS", 0xb29f60d2),
     ("LOGGER_STATUS", 0xff7cec39),
     ("PLAYBACK_STATUS", 0x8d80d652),
+    ("APP_STATUS", 0x6814ac12),
+    ("ALARM", 0xb56d02be),
 ]
