@@ -302,6 +302,22 @@ fn every_registered_message_round_trips_through_json() {
         ),
         ("LOGGER_STATUS", json(LoggerStatus::default())),
         ("PLAYBACK_STATUS", json(PlaybackStatus::default())),
+        (
+            "PLAYBACK_CONTROL",
+            json(PlaybackControl {
+                target: "playback".into(),
+                command: PlaybackCommand::SeekBy,
+                value: -10.0,
+            }),
+        ),
+        (
+            "PLAYBACK_CLOCK",
+            json(PlaybackClock {
+                log_time: 1_800_000_000_000_000_000,
+                rate: 4.0,
+                paused: false,
+            }),
+        ),
     ];
     // A message added to the table must be added here too.
     assert_eq!(samples.len(), MESSAGES.len());

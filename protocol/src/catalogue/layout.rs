@@ -18,7 +18,7 @@ use serde_reflection::{
 use crate::catalogue::trace::trace;
 use crate::control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};
 use crate::header::Header;
-use crate::payloads::{MapFilter, PidAxis, PidMode, PAYLOAD_TYPES};
+use crate::payloads::{MapFilter, PidAxis, PidMode, PlaybackCommand, PAYLOAD_TYPES};
 
 /// Why the layouts could not be traced (a payload type serde-reflection
 /// cannot follow: a bug of this build, never of input).
@@ -51,6 +51,7 @@ pub fn registry() -> Result<(Registry, BTreeMap<u32, Format>), LayoutError> {
     traced("PidMode", trace::<PidMode>(&mut tracer))?;
     traced("PidAxis", trace::<PidAxis>(&mut tracer))?;
     traced("MapFilter", trace::<MapFilter>(&mut tracer))?;
+    traced("PlaybackCommand", trace::<PlaybackCommand>(&mut tracer))?;
     traced("Overflow", trace::<Overflow>(&mut tracer))?;
     traced("RefuseReason", trace::<RefuseReason>(&mut tracer))?;
     traced("Header", trace::<Header>(&mut tracer))?;

@@ -5,12 +5,14 @@
 
 mod hub;
 mod map;
+mod playback;
 mod services;
 mod sonar;
 mod vehicle;
 
 pub use hub::*;
 pub use map::*;
+pub use playback::*;
 pub use services::*;
 pub use sonar::*;
 pub use vehicle::*;
@@ -123,6 +125,8 @@ payload_types! {
     HubStatus => "HubStatus",
     LoggerStatus => "LoggerStatus",
     PlaybackStatus => "PlaybackStatus",
+    PlaybackControl => "PlaybackControl",
+    PlaybackClock => "PlaybackClock",
     KeyValues => "KeyValues",
 }
 
@@ -187,6 +191,10 @@ catalogue! {
         "The logger's file, counts and write error.";
     PLAYBACK_STATUS: PlaybackStatus, from ["play"], "1 Hz",
         "Playback's position, rate and state.";
+    PLAYBACK_CONTROL: PlaybackControl, from ["any"], "on command",
+        "Pause, resume, seek, step or change the rate of a running playback.";
+    PLAYBACK_CLOCK: PlaybackClock, from ["play"], "10 Hz with --clock",
+        "The log's time during playback, for apps that run on log time.";
 }
 
 /// The payload type of a known message name.

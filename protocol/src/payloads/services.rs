@@ -1,4 +1,4 @@
-//! Payloads of the support services: VSI, logger, playback, and generic records.
+//! Payloads of the support services: VSI, logger, and generic records.
 
 use std::collections::BTreeMap;
 
@@ -57,27 +57,6 @@ pub struct LoggerStatus {
     /// Empty while writing works; else the write error (disk full...) that
     /// stopped the logger.
     pub error: String,
-}
-
-/// Playback's progress.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct PlaybackStatus {
-    /// The log being played.
-    pub file: String,
-    /// Log time played so far.
-    #[schemars(extend("unit" = "s"))]
-    pub position_s: f64,
-    /// Log time of the whole selection.
-    #[schemars(extend("unit" = "s"))]
-    pub duration_s: f64,
-    /// Speed relative to the recording (0: as fast as possible).
-    #[schemars(extend("unit" = "1"))]
-    pub rate: f64,
-    /// Whether playback is paused.
-    pub paused: bool,
-    /// Messages sent so far.
-    pub sent: u64,
 }
 
 /// What `oberon pub --raw` sends for a name outside the catalogue.
