@@ -4,20 +4,9 @@
 
 mod common;
 
-use std::process::{Command, Output, Stdio};
-
-use common::{Hub, OBERON};
+use common::{run_oberon as oberon, Hub};
 
 const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/missions/test-fast.toml");
-
-fn oberon(args: &[&str]) -> Output {
-    Command::new(OBERON)
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .stdin(Stdio::null())
-        .output()
-        .expect("run oberon")
-}
 
 /// Fails unless the command was refused (not a panic) naming `want`.
 fn refused(args: &[&str], want: &str) {

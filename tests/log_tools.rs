@@ -9,20 +9,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
-use common::{within, Hub, Scratch, OBERON};
+use common::{run_oberon as oberon, text, within, Hub, Scratch};
 use oberon_logfile::{LogReader, LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::payloads::{Heading, LoggerStatus, HEADING};
 use oberon_protocol::{HeaderRef, Payload, Topic};
-
-fn oberon(args: &[&str]) -> Output {
-    Command::new(OBERON)
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .stdin(Stdio::null())
-        .output()
-        .expect("run oberon")
-}
 
 /// `oberon play LOG --hub ADDR --rate 0 EXTRA...`, off the test's runtime.
 async fn play_at_full_speed(log: &Path, hub: &str, extra: &[&str]) -> Output {
@@ -44,10 +35,6 @@ async fn play_at_full_speed(log: &Path, hub: &str, extra: &[&str]) -> Output {
     })
     .await
     .expect("join")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 /// A log of `n` HEADING frames from `sources` in turn, 10 ms apart.

@@ -170,6 +170,20 @@ impl<R: Read + Seek> LogReader<R> {
         None
     }
 
+    /// The MCAP profile of the file's header record (`oberon` for ours),
+    /// `None` when the header is missing or damaged.
+    pub fn profile(&mut self) -> Option<String> {
+        let (op, len) = self.record_prefix(8)?;
+        if op != OP_HEADER || len > (1 << 16) || len > self.len - 17 {
+            return None;
+        }
+        self.read_exact_at(17, len as usize).ok()?;
+        match crate::records::parse_record(OP_HEADER, &self.body) {
+            Ok(Record::Header(h)) => Some(h.profile),
+            _ => None,
+        }
+    }
+
     pub fn state(&self) -> &ReadState {
         &self.state
     }

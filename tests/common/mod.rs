@@ -244,3 +244,27 @@ impl Drop for Scratch {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// Runs `oberon ARGS...` to its end (stdin closed, RUST_LOG=warn).
+pub fn run_oberon(args: &[&str]) -> std::process::Output {
+    Command::new(OBERON)
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .stdin(Stdio::null())
+        .output()
+        .expect("run oberon")
+}
+
+/// [`run_oberon`] off the test's runtime.
+pub async fn run_oberon_async(args: Vec<String>) -> std::process::Output {
+    tokio::task::spawn_blocking(move || {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        run_oberon(&args)
+    })
+    .await
+    .expect("join")
+}
+
+pub fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}

@@ -132,18 +132,14 @@ fn reader_and_playback(c: &mut Criterion) {
                     rate: 0.0,
                     ..PlayOptions::default()
                 };
-                let (_tx, paused) = tokio::sync::watch::channel(false);
                 let mut sink = Null(0);
                 let p = play(
                     &RealClock::default(),
                     &mut sink,
                     &opts,
                     (0, u64::MAX),
-                    || LogReader::open(&path).map_err(|e| e.to_string()),
-                    Controls {
-                        paused,
-                        progress: Arc::new(Mutex::new(Progress::default())),
-                    },
+                    |_| LogReader::open(&path).map_err(|e| e.to_string()),
+                    Controls::none(Arc::new(Mutex::new(Progress::default()))),
                     |_| {},
                 )
                 .await

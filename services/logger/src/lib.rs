@@ -3,14 +3,16 @@
 //! playback that re-sends them so that "to all other applications this
 //! playback is indistinguishable from real life operation").
 //!
-//! It holds the two processes, [`logger::run`] and [`play::run`], and the
-//! playback engine with an injectable clock. The file format is
+//! It holds the two processes, [`logger::run`] and [`play::run`], the
+//! playback engine with an injectable clock and its commands, and the
+//! timeline that plays several logs as one. The file format is
 //! `oberon-logfile`'s; this crate must not parse or lay out log records
 //! itself, nor decode payloads.
 
 pub mod logger;
 pub mod play;
 pub mod playback;
+pub mod timeline;
 
 pub use oberon_logfile::LogError;
 
@@ -21,4 +23,7 @@ pub enum Error {
     Log(#[from] LogError),
     #[error("{process}: {reason}")]
     Bus { process: String, reason: String },
+    /// The options select nothing to play.
+    #[error("{0}")]
+    Nothing(String),
 }

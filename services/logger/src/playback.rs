@@ -2,17 +2,20 @@
 //! stamp. Time comes from a [`Clock`] so that tests drive it (a fake clock
 //! makes the spacing checks exact and instant); frames go to a [`Sink`].
 //!
-//! Frame i of a pass is due at `t0 + (log_i - log_0) / rate` on the clock,
-//! where `log_i` is its receive time in the log, `log_0` that of the first
-//! frame played and `t0` the clock when the pass began; a pause shifts
-//! `t0` by its length. Rate 0 sends as fast as the sink takes frames.
+//! Frame i is due at `t_a + (log_i - log_a) / rate` on the clock, where
+//! `log_i` is its receive time in the log and `(log_a, t_a)` the anchor:
+//! the first frame played and the clock then. A pause shifts `t_a` by its
+//! length, a rate change re-anchors at the log time reached, a seek
+//! re-anchors at the next frame. Rate 0 sends as fast as the sink takes
+//! frames. Commands (pause, seek, step, rate) come on a channel and take
+//! effect at once, also in the middle of a wait.
 
 use std::future::Future;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use oberon_protocol::{Frame, HeaderRef};
-use tokio::sync::watch;
+use tokio::sync::mpsc;
 
 use oberon_logfile::filter::Selection;
 use oberon_logfile::format::HUB_SOURCE;
@@ -113,7 +116,25 @@ impl Default for PlayOptions {
     }
 }
 
-/// Where playback is, for the progress bar and PLAYBACK_STATUS.
+/// What the keys and PLAYBACK_CONTROL ask of a playing engine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Command {
+    Pause,
+    Resume,
+    TogglePause,
+    /// To this many seconds from the log's start.
+    Seek(f64),
+    /// By this many seconds from the position (negative: back).
+    SeekBy(f64),
+    /// A new speed (0: as fast as possible); a negative or non-finite one
+    /// is ignored (the senders check it first).
+    Rate(f64),
+    /// While paused: send the next frame and stay paused.
+    Step,
+}
+
+/// Where playback is, for the progress bar, PLAYBACK_STATUS and
+/// PLAYBACK_CLOCK.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Progress {
     /// Seconds of log played in this pass (from the log's start).
@@ -121,23 +142,138 @@ pub struct Progress {
     pub duration_s: f64,
     pub sent: u64,
     pub paused: bool,
+    /// The speed now.
+    pub rate: f64,
+    /// Log time of the position, ns since the epoch.
+    pub log_time: u64,
+    /// (log time, clock) the schedule is anchored at, while one is.
+    pub anchor: Option<(u64, u64)>,
     pub passes: u64,
     pub problems: u64,
     pub finished: bool,
 }
 
+impl Progress {
+    /// The log's time at clock time `now`: it runs at the rate from the
+    /// anchor while playing and stands still while paused.
+    pub fn log_time_at(&self, now: u64) -> u64 {
+        match self.anchor {
+            Some((log_a, t_a)) if !self.paused && self.rate > 0.0 && !self.finished => {
+                let run = (now.saturating_sub(t_a) as f64 * self.rate) as u64;
+                self.log_time.max(log_a.saturating_add(run))
+            }
+            _ => self.log_time,
+        }
+    }
+}
+
 /// What the outside sees and steers while playing.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Controls {
-    /// True while paused.
-    pub paused: watch::Receiver<bool>,
-    /// Updated after every frame.
+    /// Commands; `None` (or a closed channel) when nothing steers.
+    pub commands: Option<mpsc::UnboundedReceiver<Command>>,
+    /// Start paused (then only a command resumes).
+    pub paused: bool,
+    /// Updated after every frame (every [`PROGRESS_EVERY`] at rate 0).
     pub progress: Arc<Mutex<Progress>>,
 }
 
-/// Plays the log. `open` yields the records of one pass (called again for
-/// each loop); `(log_start, log_end)` bound the log's time (from the index
-/// or a first scan). Returns the progress at the end; `Err` is the sink's.
+impl Controls {
+    /// Nothing steers: play from start to end.
+    pub fn none(progress: Arc<Mutex<Progress>>) -> Controls {
+        Controls {
+            commands: None,
+            paused: false,
+            progress,
+        }
+    }
+}
+
+/// The engine's steering state between frames.
+struct Steer {
+    commands: Option<mpsc::UnboundedReceiver<Command>>,
+    paused: bool,
+    /// Clock when the pause began.
+    since: u64,
+    rate: f64,
+    anchor: Option<(u64, u64)>,
+    /// A step was asked for while paused.
+    step: bool,
+    /// A seek was asked for: the log time to go on from.
+    seek: Option<u64>,
+}
+
+impl Steer {
+    /// The next command; never completes once nothing can send one.
+    async fn next(&mut self) -> Command {
+        if let Some(rx) = &mut self.commands {
+            if let Some(c) = rx.recv().await {
+                return c;
+            }
+        }
+        self.commands = None;
+        std::future::pending().await
+    }
+
+    fn try_next(&mut self) -> Option<Command> {
+        self.commands.as_mut()?.try_recv().ok()
+    }
+
+    /// The log time reached at clock `now`, `last` that of the last frame sent.
+    fn log_now(&self, now: u64, last: u64) -> u64 {
+        match self.anchor {
+            Some((log_a, t_a)) if self.rate > 0.0 => {
+                let at = if self.paused { self.since } else { now };
+                let run = (at.saturating_sub(t_a) as f64 * self.rate) as u64;
+                last.max(log_a.saturating_add(run))
+            }
+            _ => last,
+        }
+    }
+
+    /// `(lo, hi)` bound a seek (the log's start, the selection's end).
+    fn apply(&mut self, cmd: Command, now: u64, last: u64, (lo, hi): (u64, u64)) {
+        let clamp = |t: f64| t.clamp(lo as f64, hi as f64) as u64;
+        match cmd {
+            Command::Pause if !self.paused => {
+                self.paused = true;
+                self.since = now;
+            }
+            Command::Resume if self.paused => {
+                self.paused = false;
+                if let Some((log_a, t_a)) = self.anchor {
+                    self.anchor = Some((log_a, t_a.saturating_add(now.saturating_sub(self.since))));
+                }
+            }
+            Command::TogglePause => {
+                let next = if self.paused {
+                    Command::Resume
+                } else {
+                    Command::Pause
+                };
+                self.apply(next, now, last, (lo, hi));
+            }
+            Command::Step if self.paused => self.step = true,
+            Command::Rate(r) if r.is_finite() && r >= 0.0 => {
+                let at = if self.paused { self.since } else { now };
+                self.anchor = (self.rate > 0.0 && self.anchor.is_some())
+                    .then(|| (self.log_now(now, last), at));
+                self.rate = r;
+            }
+            Command::Seek(s) if s.is_finite() => self.seek = Some(clamp(lo as f64 + s * 1e9)),
+            Command::SeekBy(d) if d.is_finite() => {
+                self.seek = Some(clamp(self.log_now(now, last) as f64 + d * 1e9));
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Plays the log. `open(t)` yields the records of one pass from log time
+/// `t` on (called again for each loop and each seek; earlier records it
+/// yields are skipped); `(log_start, log_end)` bound the log's time (from
+/// the index or a first scan). Returns the progress at the end; `Err` is
+/// the sink's or `open`'s.
 pub async fn play<C, S, I, F>(
     clock: &C,
     sink: &mut S,
@@ -151,10 +287,11 @@ where
     C: Clock,
     S: Sink,
     I: Iterator<Item = Result<LogRecord, Problem>>,
-    F: FnMut() -> Result<I, String>,
+    F: FnMut(u64) -> Result<I, String>,
 {
     let Controls {
-        mut paused,
+        commands,
+        paused,
         progress,
     } = controls;
     let begin = log_start.saturating_add((opts.start_s.max(0.0) * 1e9) as u64);
@@ -163,20 +300,42 @@ where
         None => log_end,
     };
     let total = stop.saturating_sub(log_start) as f64 / 1e9;
+    let mut steer = Steer {
+        commands,
+        paused,
+        since: clock.now(),
+        rate: opts.rate,
+        anchor: None,
+        step: false,
+        seek: None,
+    };
     // At rate 0 the progress is shared every PROGRESS_EVERY frames, not on
     // each: its lock would be a good part of the per-frame cost.
     let mut unshared: u64 = 0;
-    let mut position_s = 0.0;
+    let mut last = begin;
     let update = |f: &mut dyn FnMut(&mut Progress)| {
         let mut p = progress.lock().unwrap_or_else(|e| e.into_inner());
         f(&mut p);
         p.clone()
     };
+    let share = |steer: &Steer, last: u64, unshared: &mut u64| {
+        let sent = std::mem::take(unshared);
+        update(&mut |p| {
+            p.sent += sent;
+            p.paused = steer.paused;
+            p.rate = steer.rate;
+            p.anchor = steer.anchor;
+            p.log_time = last;
+            p.position_s = last.saturating_sub(log_start) as f64 / 1e9;
+        });
+    };
     update(&mut |p| p.duration_s = total);
-    loop {
-        let records = open()?;
-        // (log time of the first frame played, clock when it was due)
-        let mut base: Option<(u64, u64)> = None;
+    share(&steer, last, &mut unshared);
+    let mut from = begin;
+    'pass: loop {
+        let records = open(from)?;
+        steer.anchor = None;
+        let mut played = false;
         for item in records {
             let rec = match item {
                 Ok(r) => r,
@@ -186,7 +345,7 @@ where
                     continue;
                 }
             };
-            if rec.log_time < begin {
+            if rec.log_time < from {
                 continue;
             }
             if rec.log_time > stop {
@@ -196,54 +355,60 @@ where
             if h.source == HUB_SOURCE || !opts.selection.matches(h.name, h.source) {
                 continue;
             }
-            let (log0, t0) = *base.get_or_insert_with(|| (rec.log_time, clock.now()));
-            if *paused.borrow() {
-                let since = clock.now();
-                let sent = std::mem::take(&mut unshared);
-                update(&mut |p| {
-                    p.sent += sent;
-                    p.paused = true;
-                });
-                while *paused.borrow() {
-                    if paused.changed().await.is_err() {
+            // Wait for this frame's turn, obeying commands meanwhile.
+            while steer.seek.is_none() && !steer.step {
+                let cmd = if steer.paused {
+                    share(&steer, last, &mut unshared);
+                    Some(steer.next().await)
+                } else if steer.rate > 0.0 {
+                    let now = clock.now();
+                    let (log_a, t_a) = *steer.anchor.get_or_insert((rec.log_time, now));
+                    let wait = rec.log_time.saturating_sub(log_a) as f64 / steer.rate;
+                    let due = t_a.saturating_add(wait as u64);
+                    if due <= now {
                         break;
                     }
-                }
-                update(&mut |p| p.paused = false);
-                let shift = clock.now() - since;
-                base = Some((log0, t0 + shift));
+                    // A command already waiting goes first.
+                    tokio::select! {
+                        biased;
+                        c = steer.next() => Some(c),
+                        _ = clock.sleep_until(due) => None,
+                    }
+                } else {
+                    steer.try_next()
+                };
+                let Some(cmd) = cmd else { break };
+                steer.apply(cmd, clock.now(), last, (log_start, stop));
+                share(&steer, last, &mut unshared);
             }
-            if opts.rate > 0.0 {
-                let (log0, t0) = base.unwrap_or((log0, t0));
-                let due = t0 + (rec.log_time.saturating_sub(log0) as f64 / opts.rate) as u64;
-                // A pause pressed during the wait is honoured at the next frame.
-                clock.sleep_until(due).await;
+            if let Some(t) = steer.seek.take() {
+                from = t;
+                last = t;
+                share(&steer, last, &mut unshared);
+                continue 'pass;
             }
             let stamp = opts.restamp.then(|| clock.wall_ns());
             sink.send(&rec.frame, &h, stamp).await?;
+            played = true;
             unshared += 1;
-            position_s = rec.log_time.saturating_sub(log_start) as f64 / 1e9;
-            if opts.rate > 0.0 || unshared == PROGRESS_EVERY {
-                let sent = std::mem::take(&mut unshared);
-                update(&mut |p| {
-                    p.sent += sent;
-                    p.position_s = position_s;
-                });
+            last = rec.log_time;
+            if steer.step {
+                // Stay paused; the schedule starts again from the next frame.
+                steer.step = false;
+                steer.anchor = None;
+                steer.since = clock.now();
+            }
+            if steer.rate > 0.0 || unshared == PROGRESS_EVERY {
+                share(&steer, last, &mut unshared);
             }
         }
-        let sent = std::mem::take(&mut unshared);
-        update(&mut |p| {
-            p.sent += sent;
-            p.position_s = position_s;
-            p.passes += 1;
-        });
-        if !opts.looping {
+        share(&steer, last, &mut unshared);
+        update(&mut |p| p.passes += 1);
+        // Nothing selected: looping would spin.
+        if !opts.looping || !played {
             break;
         }
-        if base.is_none() {
-            // Nothing selected: looping would spin.
-            break;
-        }
+        from = begin;
     }
     Ok(update(&mut |p| p.finished = true))
 }

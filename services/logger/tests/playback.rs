@@ -9,10 +9,11 @@ use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 
 use oberon_logfile::{LogReader, LogRecord, Problem, Selection};
+use oberon_logger::playback::Command;
 use oberon_logger::playback::{play, Clock, Controls, PlayOptions, Progress, Sink};
 use oberon_protocol::{Frame, HeaderRef};
 use support::{frame, log_bytes};
-use tokio::sync::watch;
+use tokio::sync::mpsc;
 
 /// Virtual time: sleeping jumps the clock forward.
 #[derive(Debug, Clone, Default)]
@@ -77,24 +78,33 @@ fn sample() -> (Vec<u8>, u64, u64) {
     (log_bytes(&frames, 600), 1_000_000_000, end)
 }
 
-async fn run(opts: PlayOptions, paused: watch::Receiver<bool>) -> (Vec<Sent>, Progress) {
-    let clock = FakeClock::default();
-    clock.now.set(5_000);
-    run_on(clock, opts, paused).await
+/// Steering for a run: a command channel and whether it starts paused.
+struct Steering {
+    commands: Option<mpsc::UnboundedReceiver<Command>>,
+    paused: bool,
 }
 
-async fn run_on(
-    clock: FakeClock,
-    opts: PlayOptions,
-    paused: watch::Receiver<bool>,
-) -> (Vec<Sent>, Progress) {
+fn unpaused() -> Steering {
+    Steering {
+        commands: None,
+        paused: false,
+    }
+}
+
+async fn run(opts: PlayOptions, steering: Steering) -> (Vec<Sent>, Progress) {
+    let clock = FakeClock::default();
+    clock.now.set(5_000);
+    run_on(clock, opts, steering).await
+}
+
+async fn run_on(clock: FakeClock, opts: PlayOptions, steering: Steering) -> (Vec<Sent>, Progress) {
     let (bytes, start, end) = sample();
     let sent = Rc::new(RefCell::new(Vec::new()));
     let mut sink = Recorder {
         clock: clock.clone(),
         sent: sent.clone(),
     };
-    let open = || -> Result<std::vec::IntoIter<Result<LogRecord, Problem>>, String> {
+    let open = |_| -> Result<std::vec::IntoIter<Result<LogRecord, Problem>>, String> {
         let r: Vec<_> = LogReader::from_bytes(&bytes)
             .map_err(|e| e.to_string())?
             .collect();
@@ -107,17 +117,17 @@ async fn run_on(
         &opts,
         (start, end),
         open,
-        Controls { paused, progress },
+        Controls {
+            commands: steering.commands,
+            paused: steering.paused,
+            progress,
+        },
         |p| panic!("{p}"),
     )
     .await
     .expect("plays");
     let out = sent.borrow().clone();
     (out, p)
-}
-
-fn unpaused() -> watch::Receiver<bool> {
-    watch::channel(false).1
 }
 
 fn gaps(sent: &[Sent]) -> Vec<u64> {
@@ -227,7 +237,7 @@ async fn start_duration_and_loop() {
             }
         }
     }
-    let open = || -> Result<std::vec::IntoIter<Result<LogRecord, Problem>>, String> {
+    let open = |_| -> Result<std::vec::IntoIter<Result<LogRecord, Problem>>, String> {
         Ok(LogReader::from_bytes(&bytes)
             .map_err(|e| e.to_string())?
             .collect::<Vec<_>>()
@@ -240,10 +250,7 @@ async fn start_duration_and_loop() {
         &opts,
         (start, end),
         open,
-        Controls {
-            paused: unpaused(),
-            progress: progress.clone(),
-        },
+        Controls::none(progress.clone()),
         |_| {},
     )
     .await;
@@ -279,31 +286,140 @@ async fn filters_select_by_name_and_source() {
     assert!(sent.is_empty());
 }
 
-#[tokio::test(flavor = "current_thread")]
-async fn a_pause_shifts_the_schedule_and_keeps_the_spacing() {
-    let (tx, rx) = watch::channel(true);
+/// Runs with commands sent by `script` on a local task (which may move
+/// the fake clock between them).
+async fn steered<Fut>(
+    opts: PlayOptions,
+    paused: bool,
+    script: impl FnOnce(FakeClock, mpsc::UnboundedSender<Command>) -> Fut,
+) -> (Vec<Sent>, Progress)
+where
+    Fut: std::future::Future<Output = ()> + 'static,
+{
     let local = tokio::task::LocalSet::new();
-    let (sent, _) = local
+    local
         .run_until(async move {
             let clock = FakeClock::default();
-            let c = clock.clone();
-            // While paused, 5 s pass; then play resumes.
-            let clock_jump = tokio::task::spawn_local(async move {
-                tokio::task::yield_now().await;
-                c.now.set(c.now.get() + 5_000_000_000);
-                tx.send(false).expect("unpause");
-                tx
-            });
-            let r = run_on(clock, PlayOptions::default(), rx).await;
-            let _tx = clock_jump.await;
+            let (tx, rx) = mpsc::unbounded_channel();
+            let driver = tokio::task::spawn_local(script(clock.clone(), tx));
+            let steering = Steering {
+                commands: Some(rx),
+                paused,
+            };
+            let r = run_on(clock, opts, steering).await;
+            driver.abort();
             r
         })
-        .await;
+        .await
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn a_pause_shifts_the_schedule_and_keeps_the_spacing() {
+    let (sent, _) = steered(PlayOptions::default(), true, |c, tx| async move {
+        // While paused, 5 s pass; then play resumes.
+        tokio::task::yield_now().await;
+        c.now.set(c.now.get() + 5_000_000_000);
+        tx.send(Command::Resume).expect("resume");
+        std::future::pending::<()>().await;
+    })
+    .await;
     assert_eq!(sent.len(), 20);
     assert_eq!(sent[0].0, 5_000_000_000, "nothing is sent while paused");
     assert_eq!(
         gaps(&sent),
         recorded(19),
         "spacing after a pause is unchanged"
+    );
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn step_sends_one_frame_and_stays_paused() {
+    let (sent, p) = steered(PlayOptions::default(), true, |c, tx| async move {
+        for _ in 0..3 {
+            tokio::task::yield_now().await;
+            tx.send(Command::Step).expect("step");
+            tokio::task::yield_now().await;
+        }
+        // Still paused after three steps: a long time passes with nothing sent.
+        c.now.set(c.now.get() + 60_000_000_000);
+        tokio::task::yield_now().await;
+        tx.send(Command::Resume).expect("resume");
+        std::future::pending::<()>().await;
+    })
+    .await;
+    let seqs: Vec<u64> = sent.iter().map(|s| s.2).collect();
+    assert_eq!(
+        seqs,
+        (0..20).collect::<Vec<_>>(),
+        "steps neither skip nor repeat"
+    );
+    assert!(sent[..3].iter().all(|s| s.0 == 0), "the steps go at once");
+    assert_eq!(sent[3].0, 60_000_000_000, "the fourth waits for the resume");
+    assert_eq!(
+        gaps(&sent)[3..],
+        recorded(19)[3..],
+        "then the recorded spacing"
+    );
+    assert!(p.finished && !p.paused);
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn seek_jumps_forward_and_back() {
+    // Frame i is at 10 ms * i(i+1)/2: frame 10 at 0.55 s, frame 15 at 1.2 s.
+    let (sent, p) = steered(
+        PlayOptions {
+            rate: 0.0,
+            ..PlayOptions::default()
+        },
+        true,
+        |_, tx| async move {
+            tx.send(Command::Seek(1.0)).expect("seek");
+            tx.send(Command::Step).expect("step");
+            tokio::task::yield_now().await;
+            tx.send(Command::SeekBy(-0.7)).expect("seek back");
+            tx.send(Command::Resume).expect("resume");
+            std::future::pending::<()>().await;
+        },
+    )
+    .await;
+    let seqs: Vec<u64> = sent.iter().map(|s| s.2).collect();
+    // The step sends frame 14 (1.05 s); 1.05 - 0.7 = 0.35 s is before frame 8 (0.36 s).
+    let mut want = vec![14];
+    want.extend(8..20);
+    assert_eq!(seqs, want);
+    assert!(p.finished);
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn a_rate_change_rescales_the_rest() {
+    let (sent, _) = steered(PlayOptions::default(), false, |_, tx| {
+        // Waiting when the engine waits for its second frame.
+        tx.send(Command::Rate(2.0)).expect("rate");
+        async move { std::future::pending::<()>().await }
+    })
+    .await;
+    assert_eq!(sent.len(), 20);
+    let half: Vec<u64> = recorded(19).iter().map(|g| g / 2).collect();
+    assert_eq!(gaps(&sent), half, "the whole log at 2x");
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn the_log_clock_runs_at_the_rate_and_stops_when_paused() {
+    let mut p = Progress {
+        rate: 4.0,
+        log_time: 1_000,
+        anchor: Some((1_000, 10)),
+        ..Progress::default()
+    };
+    assert_eq!(
+        p.log_time_at(10 + 250),
+        2_000,
+        "4x: 250 ns of clock is 1000 of log"
+    );
+    p.paused = true;
+    assert_eq!(
+        p.log_time_at(10 + 250),
+        1_000,
+        "paused: the log's time stands"
     );
 }
