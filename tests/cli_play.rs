@@ -10,12 +10,9 @@ use std::process::{Command, Output};
 use std::time::Duration;
 
 use common::{run_oberon as oberon, run_oberon_async, text, within, Hub, Proc, Scratch};
-use oberon_logfile::{LogWriter, WriterOptions};
-use oberon_protocol::frame::message_frame;
 use oberon_protocol::payloads::{
     Heading, PlaybackCommand, PlaybackControl, HEADING, PLAYBACK_CONTROL, PLAYBACK_STATUS,
 };
-use oberon_protocol::{HeaderRef, Payload};
 
 /// `oberon play LOG --hub HUB EXTRA...`.
 async fn play(log: &Path, hub: &str, extra: &[&str]) -> Output {
@@ -31,34 +28,6 @@ async fn play(log: &Path, hub: &str, extra: &[&str]) -> Output {
 
 fn s(p: &Path) -> String {
     p.to_str().expect("utf-8 path").to_owned()
-}
-
-/// `n` HEADING frames from sampler, seq = i, `gap_ms` apart, heading = i.
-fn make_log(path: &Path, n: u64, gap_ms: u64) {
-    let opts = WriterOptions {
-        chunk_size: 2048,
-        ..WriterOptions::default()
-    };
-    let mut w = LogWriter::create(path, &opts).expect("create log");
-    let t0 = 1_800_000_000_000_000_000u64;
-    for i in 0..n {
-        let t = t0 + i * gap_ms * 1_000_000;
-        let header = HeaderRef {
-            name: "HEADING",
-            source: "sampler",
-            dest: None,
-            seq: i,
-            stamp: t,
-            schema: Heading::SCHEMA,
-        };
-        let value = Heading {
-            heading: i as f64,
-            sigma: 0.0,
-        };
-        let frame = message_frame(&header, &value).expect("frame");
-        w.write_frame(t, &frame).expect("write");
-    }
-    w.close().expect("close");
 }
 
 /// The seqs a subscriber to sampler's HEADING gets until `quiet` passes
@@ -161,7 +130,7 @@ async fn rotated_parts_play_as_one_timeline_with_no_gap_and_no_duplicate() {
 fn a_non_oberon_mcap_is_refused_in_one_line() {
     let scratch = Scratch::new("play-foreign");
     let log = scratch.path("run.mcap");
-    make_log(&log, 20, 10);
+    common::heading_log(&log, 20, 10);
     let foreign = scratch.path("run-json.mcap");
     let out = oberon(&[
         "log",
@@ -189,7 +158,7 @@ fn a_non_oberon_mcap_is_refused_in_one_line() {
 async fn a_selection_of_nothing_warns_and_fails() {
     let scratch = Scratch::new("play-nothing");
     let log = scratch.path("run.mcap");
-    make_log(&log, 40, 100); // 3.9 s long
+    common::heading_log(&log, 40, 100); // 3.9 s long
     let hub = Hub::start();
     // Past the end: refused before connecting.
     let out = play(&log, &hub.addr, &["--start", "100"]).await;
@@ -216,7 +185,7 @@ async fn a_selection_of_nothing_warns_and_fails() {
 fn paused_without_a_terminal_is_an_error_unless_remote() {
     let scratch = Scratch::new("play-paused");
     let log = scratch.path("run.mcap");
-    make_log(&log, 5, 10);
+    common::heading_log(&log, 5, 10);
     let hub = Hub::start();
     let started = std::time::Instant::now();
     let out = oberon(&["play", &s(&log), "--hub", &hub.addr, "--paused"]);
@@ -236,7 +205,7 @@ fn paused_without_a_terminal_is_an_error_unless_remote() {
 async fn remote_pause_seek_and_resume_are_obeyed() {
     let scratch = Scratch::new("play-remote");
     let log = scratch.path("run.mcap");
-    make_log(&log, 100, 100); // seq i at i * 0.1 s, 9.9 s long
+    common::heading_log(&log, 100, 100); // seq i at i * 0.1 s, 9.9 s long
     let hub = Hub::start();
     let watcher = hub.client("watcher").await;
     let mut headings = watcher.subscribe(&HEADING).from("sampler");

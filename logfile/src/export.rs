@@ -164,9 +164,7 @@ pub fn export_jsonl(
 ) -> Result<ExportReport, LogError> {
     for_each(path, selection, |rec, h| {
         let line = jsonl_value(rec, h).to_string();
-        writeln!(out, "{line}").map_err(|e| LogError::Output {
-            reason: e.to_string(),
-        })
+        writeln!(out, "{line}").map_err(|source| LogError::Output { source })
     })
 }
 

@@ -50,8 +50,12 @@ pub enum LogError {
         line: usize,
         reason: String,
     },
-    #[error("cannot write the output: {reason}")]
-    Output { reason: String },
+    #[error("cannot write the output")]
+    Output {
+        /// Its kind tells a closed pipe (`log cat | head`) from a failure.
+        #[source]
+        source: std::io::Error,
+    },
 }
 
 impl LogError {

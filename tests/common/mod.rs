@@ -268,3 +268,31 @@ pub async fn run_oberon_async(args: Vec<String>) -> std::process::Output {
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
+
+/// `n` HEADING frames from sampler, seq = i, `gap_ms` apart, heading = i.
+pub fn heading_log(path: &std::path::Path, n: u64, gap_ms: u64) {
+    let opts = oberon_logfile::WriterOptions {
+        chunk_size: 2048,
+        ..oberon_logfile::WriterOptions::default()
+    };
+    let mut w = oberon_logfile::LogWriter::create(path, &opts).expect("create log");
+    let t0 = 1_800_000_000_000_000_000u64;
+    for i in 0..n {
+        let t = t0 + i * gap_ms * 1_000_000;
+        let header = oberon_protocol::HeaderRef {
+            name: "HEADING",
+            source: "sampler",
+            dest: None,
+            seq: i,
+            stamp: t,
+            schema: <oberon_protocol::payloads::Heading as oberon_protocol::Payload>::SCHEMA,
+        };
+        let value = oberon_protocol::payloads::Heading {
+            heading: i as f64,
+            sigma: 0.0,
+        };
+        let frame = oberon_protocol::frame::message_frame(&header, &value).expect("frame");
+        w.write_frame(t, &frame).expect("write");
+    }
+    w.close().expect("close");
+}

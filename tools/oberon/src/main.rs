@@ -28,6 +28,8 @@ enum Command {
     Status(cmd::status::StatusArgs),
     /// Print live messages, decoded where the type is known.
     Spy(cmd::spy::SpyArgs),
+    /// What flows on the hub: list, hz, echo, info (as ros2 topic).
+    Topic(cmd::topic::TopicArgs),
     /// Send one message: NAME FIELD=VALUE...
     Pub(cmd::publish::PubArgs),
     /// The message catalogue: list, show NAME (fields, units, schema), doc.
@@ -68,6 +70,7 @@ fn main() -> std::process::ExitCode {
         Command::Hub(args) => cmd::hub::run(args),
         Command::Status(args) => cmd::status::run(args),
         Command::Spy(args) => cmd::spy::run(args),
+        Command::Topic(args) => cmd::topic::run(args),
         Command::Pub(args) => cmd::publish::run(args),
         Command::Msg(args) => cmd::msg::run(args),
         Command::Bench(args) => bench::run(args),
@@ -87,6 +90,8 @@ fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // `oberon log cat | head`: the reader left; that is not a failure.
+        Err(e) if cmd::pipe::is_closed_pipe(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("oberon: {e:#}");
             std::process::ExitCode::FAILURE

@@ -33,3 +33,11 @@ pub async fn shutdown_signal() {
         _ = term => {}
     }
 }
+
+/// Completes at `deadline`, or never without one (`--duration` unset).
+pub async fn until(deadline: Option<tokio::time::Instant>) {
+    match deadline {
+        Some(d) => tokio::time::sleep_until(d).await,
+        None => std::future::pending().await,
+    }
+}

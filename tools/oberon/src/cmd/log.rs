@@ -104,11 +104,13 @@ pub fn run(args: LogArgs) -> anyhow::Result<()> {
     match args.command {
         LogCommand::Info { file, json, scan } => {
             let info = info::log_info(&file, scan)?;
+            let mut out = super::pipe::Out::stdout();
             if json {
-                println!("{}", serde_json::to_string_pretty(&info)?);
+                out.line(&serde_json::to_string_pretty(&info)?)?;
             } else {
-                print!("{}", info::info_text(&info));
+                out.text(&info::info_text(&info))?;
             }
+            out.flush()?;
         }
         LogCommand::Cat { file, filters } => {
             let sel = filters.selection()?;
@@ -116,14 +118,13 @@ pub fn run(args: LogArgs) -> anyhow::Result<()> {
             let mut out = std::io::BufWriter::new(stdout.lock());
             let mut units = export::FieldUnits::default();
             let report = export::for_each(&file, &sel, |rec, h| {
-                writeln!(out, "{}", export::cat_line(rec, h, &mut units)).map_err(|e| {
-                    oberon_logfile::LogError::Output {
-                        reason: e.to_string(),
-                    }
-                })
+                writeln!(out, "{}", export::cat_line(rec, h, &mut units))
+                    .map_err(|source| oberon_logfile::LogError::Output { source })
             });
-            let _ = out.flush();
-            warn_problems(&file, &report?.problems);
+            // `log cat | head`: the reader left; main ends quietly.
+            let report = report?;
+            out.flush().map_err(super::pipe::write_error)?;
+            warn_problems(&file, &report.problems);
         }
         LogCommand::Export {
             file,
@@ -137,7 +138,7 @@ pub fn run(args: LogArgs) -> anyhow::Result<()> {
                     let stdout = std::io::stdout();
                     let mut out = std::io::BufWriter::new(stdout.lock());
                     let r = export::export_jsonl(&file, &sel, &mut out)?;
-                    out.flush().context("cannot write stdout")?;
+                    out.flush().map_err(super::pipe::write_error)?;
                     r
                 }
                 (Format::Jsonl, Some(o)) => {

@@ -8,7 +8,9 @@ pub mod log;
 pub mod logger;
 pub mod map;
 pub mod msg;
+pub mod name_globs;
 pub mod pid;
+pub mod pipe;
 pub mod play;
 pub mod psd;
 pub mod publish;
@@ -17,6 +19,7 @@ pub mod sim;
 pub mod sonar;
 pub mod spy;
 pub mod status;
+pub mod topic;
 pub mod vsi;
 
 use std::path::PathBuf;

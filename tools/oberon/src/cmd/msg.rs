@@ -67,7 +67,7 @@ fn summary_json(m: &MessageInfo) -> Value {
     })
 }
 
-fn show_json(m: &MessageInfo) -> Value {
+pub fn show_json(m: &MessageInfo) -> Value {
     let mut v = summary_json(m);
     v["fields"] = fields_of(m)
         .into_iter()
@@ -85,7 +85,7 @@ fn show_json(m: &MessageInfo) -> Value {
 }
 
 /// Left-aligned columns, two spaces apart (the last one unpadded).
-fn table(header: &[&str], rows: &[Vec<String>]) -> String {
+pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
     let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
     for row in rows {
         for (w, cell) in widths.iter_mut().zip(row) {
@@ -129,7 +129,7 @@ fn list_text() -> String {
     )
 }
 
-fn show_text(m: &MessageInfo) -> anyhow::Result<String> {
+pub fn show_text(m: &MessageInfo) -> anyhow::Result<String> {
     let mut out = String::new();
     let _ = writeln!(
         out,

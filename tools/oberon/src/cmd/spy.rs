@@ -17,9 +17,9 @@ use super::client_args::ClientArgs;
 pub struct SpyArgs {
     #[command(flatten)]
     pub client: ClientArgs,
-    /// Message names to show (glob).
-    #[arg(default_value = "*")]
-    pub name_glob: String,
+    /// Message names to show (globs; a message matching several shows once).
+    #[arg(default_value = "*", value_name = "NAME_GLOB")]
+    pub name_globs: Vec<String>,
     /// Only messages from sources matching this glob.
     #[arg(long, default_value = "*")]
     pub from: String,
@@ -74,9 +74,11 @@ pub fn run(args: SpyArgs) -> anyhow::Result<()> {
 }
 
 async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> {
+    for g in &args.name_globs {
+        super::name_globs::check(g)?;
+    }
     let comms = Comms::connect(opts).await?;
-    let mut sub = comms.subscribe_raw(&args.name_glob).from(&args.from);
-    sub.ready().await;
+    let mut sub = super::name_globs::subscribe(&comms, &args.name_globs, &args.from).await?;
     let started = Instant::now();
     let mut rates: BTreeMap<String, NameRate> = BTreeMap::new();
     let deadline = match args.duration {
@@ -87,12 +89,7 @@ async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> 
         }
         None => None,
     };
-    let stop = async {
-        match deadline {
-            Some(d) => tokio::time::sleep_until(d).await,
-            None => std::future::pending().await,
-        }
-    };
+    let stop = crate::runtime::until(deadline);
     tokio::pin!(stop);
     let shutdown = crate::runtime::shutdown_signal();
     tokio::pin!(shutdown);

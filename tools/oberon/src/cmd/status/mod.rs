@@ -49,6 +49,11 @@ pub fn run(args: StatusArgs) -> anyhow::Result<()> {
 pub async fn fetch(opts: oberon_client::Options) -> anyhow::Result<HubStatus> {
     let hub = opts.hub.clone();
     let comms = Comms::connect(opts).await?;
+    fetch_on(&comms, &hub).await
+}
+
+/// [`fetch`] on a connection already made.
+pub async fn fetch_on(comms: &Comms, hub: &str) -> anyhow::Result<HubStatus> {
     let mut replies = comms.subscribe(&HUB_STATUS).from("commhub");
     replies.ready().await;
     comms.request_status();
