@@ -133,3 +133,77 @@ async fn watch_into_a_pipe_prints_tables_and_events() {
     drop(_beta);
     wait_line("beta's leave", &|l| l.contains("left beta"));
 }
+
+/// The screen above the event log with every number as `#`: what must be
+/// the same before the hub went away and after it came back.
+fn shape_above_events(screen: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in screen.lines() {
+        if line.contains("joins, leaves and incidents") {
+            break;
+        }
+        let mut shaped = String::new();
+        let mut in_number = false;
+        for c in line.trim_end().chars() {
+            if c.is_ascii_digit() || (in_number && c == '.') {
+                if !in_number {
+                    shaped.push('#');
+                }
+                in_number = true;
+            } else {
+                in_number = false;
+                shaped.push(c);
+            }
+        }
+        // Column widths follow the numbers: compare words, not spacing.
+        out.push(shaped.split_whitespace().collect::<Vec<_>>().join(" "));
+    }
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn watch_stays_whole_across_a_hub_restart() {
+    let addr = format!("127.0.0.1:{}", common::free_port());
+    let hub = Hub::start_with(&["--listen", &addr]);
+    let alpha = oberon_client::Comms::connect(hub.opts("alpha"))
+        .await
+        .expect("alpha");
+    // RUST_LOG=info: the client's reconnect warnings are there to be kept off the screen.
+    let tmux = Tmux::start(&format!(
+        "RUST_LOG=info exec {OBERON} status --watch --hub {addr}"
+    ));
+    tmux.wait_for("the table with alpha", |s| {
+        s.contains("alpha") && s.contains("frames routed")
+    });
+    std::thread::sleep(Duration::from_millis(1500));
+    let before = tmux.screen();
+
+    drop(hub);
+    tmux.wait_for("the lost hub as a state", |s| s.contains("HUB LOST"));
+    let lost = tmux.screen();
+    assert!(
+        !lost.contains("WARN") && !lost.contains("INFO"),
+        "no log line crosses the view:\n{lost}"
+    );
+
+    let _hub = Hub::start_with(&["--listen", &addr]);
+    assert!(alpha.wait_connected(common::WAIT).await, "alpha is back");
+    tmux.wait_for("the view back, whole", |s| {
+        !s.contains("HUB LOST") && s.contains("alpha") && s.contains("connected to")
+    });
+    std::thread::sleep(Duration::from_millis(1500));
+    let after = tmux.screen();
+    assert!(
+        !after.contains("WARN") && !after.contains("INFO"),
+        "{after}"
+    );
+    assert_eq!(
+        shape_above_events(&before),
+        shape_above_events(&after),
+        "the view after reconnection is the view before it\nbefore:\n{before}\nafter:\n{after}"
+    );
+    assert!(
+        after.contains("lost the hub") && after.contains("log lines go to"),
+        "{after}"
+    );
+}

@@ -26,6 +26,14 @@ pub enum ConnectError {
         hub: String,
         reason: String,
     },
+    /// The peer answered with bytes no hub sends: `what` says what it
+    /// looks like (an HTTP server, TLS, SSH, text or binary garbage).
+    #[error("{name}: {hub} is not an OberonSuite hub: it answered like {what}")]
+    NotAHub {
+        name: String,
+        hub: String,
+        what: String,
+    },
     #[error("{name}: no handshake answer from the hub at {hub} within {secs} s")]
     Timeout {
         name: String,

@@ -24,6 +24,7 @@ mod link;
 pub mod net;
 mod options;
 mod outbox;
+mod peer_kind;
 pub mod reader;
 mod subscription;
 mod zenoh_config;

@@ -54,14 +54,25 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
         stream.write_all(&out).await.map_err(io_err)?;
         let mut reader = FrameReader::new(stream, opts.max_frame);
         // The whole handshake is bounded by `timeout` below.
-        let frame = reader
-            .read_frame(timeout)
-            .await
-            .map_err(|e| ConnectError::Handshake {
+        let not_a_hub = |bytes: &[u8]| {
+            crate::peer_kind::not_a_hub(bytes, opts.max_frame).map(|what| ConnectError::NotAHub {
                 name: opts.name.clone(),
                 hub: opts.hub.clone(),
-                reason: format!("during the handshake: {e}"),
-            })?;
+                what,
+            })
+        };
+        let frame = match reader.read_frame(timeout).await {
+            Ok(frame) => frame,
+            Err(e) => {
+                return Err(not_a_hub(reader.buffered()).unwrap_or_else(|| {
+                    ConnectError::Handshake {
+                        name: opts.name.clone(),
+                        hub: opts.hub.clone(),
+                        reason: format!("during the handshake: {e}"),
+                    }
+                }))
+            }
+        };
         let reply = HelloReply::decode(&frame).map_err(|e| ConnectError::Handshake {
             name: opts.name.clone(),
             hub: opts.hub.clone(),

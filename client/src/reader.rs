@@ -90,6 +90,12 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
         self.max_frame = max_frame;
     }
 
+    /// The bytes read and not yet taken as a frame (what a peer that is not
+    /// a hub answered, after a handshake error).
+    pub fn buffered(&self) -> &[u8] {
+        &self.buf
+    }
+
     /// The stream and the bytes read ahead of the last frame.
     pub fn into_parts(self) -> (R, BytesMut) {
         (self.stream, self.buf)

@@ -17,3 +17,24 @@ pub fn init(process: &str) -> tracing::span::EnteredSpan {
         .try_init();
     tracing::info_span!("oberon", process = %process).entered()
 }
+
+/// As [`init`], but into `path` (created or appended): for the full-screen
+/// views, where a line on stderr would land across the screen.
+pub fn init_to_file(
+    process: &str,
+    path: &std::path::Path,
+) -> anyhow::Result<tracing::span::EnteredSpan> {
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(|e| anyhow::anyhow!("cannot open the log file {}: {e}", path.display()))?;
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::sync::Mutex::new(file))
+        .with_target(false)
+        .with_ansi(false)
+        .try_init();
+    Ok(tracing::info_span!("oberon", process = %process).entered())
+}

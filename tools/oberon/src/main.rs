@@ -93,6 +93,7 @@ fn main() -> std::process::ExitCode {
         // `oberon log cat | head`: the reader left; that is not a failure.
         Err(e) if cmd::pipe::is_closed_pipe(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
+            let e = cmd::connect_hint::explain(e);
             eprintln!("oberon: {e:#}");
             std::process::ExitCode::FAILURE
         }

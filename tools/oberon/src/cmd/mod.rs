@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod client_args;
+pub mod connect_hint;
 pub mod gpf;
 pub mod hub;
 pub mod launch;

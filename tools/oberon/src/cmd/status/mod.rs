@@ -4,6 +4,7 @@ mod tui;
 mod view_state;
 mod watch;
 
+use std::io::IsTerminal;
 use std::time::Duration;
 
 use anyhow::Context;
@@ -28,11 +29,19 @@ pub struct StatusArgs {
 
 pub fn run(args: StatusArgs) -> anyhow::Result<()> {
     let name = super::tool_name("status");
-    let _log = crate::logging::init(&name);
     if args.watch {
+        // The full-screen view owns the terminal: log lines go to a file.
+        let full_screen = std::io::stdout().is_terminal();
+        let log_file = full_screen.then(|| std::env::temp_dir().join(format!("oberon-{name}.log")));
+        let _log = match &log_file {
+            Some(f) => crate::logging::init_to_file(&name, f)?,
+            None => crate::logging::init(&name),
+        };
         let opts = args.client.options(&name)?;
-        return crate::runtime::block_on(watch::run(opts, name))?;
+        let log_file = log_file.map(|f| f.display().to_string());
+        return crate::runtime::block_on(watch::run(opts, name, log_file))?;
     }
+    let _log = crate::logging::init(&name);
     let opts = args.client.options(&name)?.reconnect(false);
     let mut status = crate::runtime::block_on(fetch(opts))??;
     if args.json {

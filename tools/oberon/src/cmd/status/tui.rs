@@ -55,6 +55,13 @@ impl Terminal {
         Ok(key)
     }
 
+    /// Forgets what is on the screen, so the next draw paints all of it
+    /// (after a reconnection: whatever else reached the terminal is gone).
+    pub fn repaint(&mut self) -> anyhow::Result<()> {
+        self.terminal.clear()?;
+        Ok(())
+    }
+
     pub fn draw(&mut self, state: &WatchState) -> anyhow::Result<()> {
         self.terminal.draw(|frame| render(frame, state))?;
         Ok(())
@@ -88,12 +95,16 @@ fn header(state: &WatchState) -> Paragraph<'static> {
     }
     if !state.connected {
         first.push(Span::styled(
-            "   DISCONNECTED, reconnecting",
+            "   HUB LOST, reconnecting (the table is the last one received)",
             Style::default().fg(Color::White).bg(Color::Red),
         ));
     }
+    let logs = match &state.log_file {
+        Some(f) => format!("; log lines go to {f}"),
+        None => String::new(),
+    };
     let help = Line::from(Span::styled(
-        "q quits; rates over 1 s (10 s in brackets)",
+        format!("q quits; rates over 1 s (10 s in brackets){logs}"),
         Style::default().fg(Color::DarkGray),
     ));
     Paragraph::new(vec![Line::from(first), help])

@@ -48,6 +48,8 @@ pub struct WatchState {
     pub events: VecDeque<(String, String)>,
     /// Counts every event, also those no longer kept.
     pub events_seen: u64,
+    /// Where log lines go while the full-screen view is up.
+    pub log_file: Option<String>,
 }
 
 impl WatchState {

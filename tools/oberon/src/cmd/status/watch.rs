@@ -9,7 +9,7 @@ use oberon_protocol::payloads::{HUB_PROCESS_JOINED, HUB_PROCESS_LEFT, HUB_STATUS
 
 use super::view_state::{sanitise, WatchState};
 
-pub async fn run(opts: Options, me: String) -> anyhow::Result<()> {
+pub async fn run(opts: Options, me: String, log_file: Option<String>) -> anyhow::Result<()> {
     let hub = opts.hub.clone();
     let comms = Comms::connect(opts).await?;
     let mut events = comms.events();
@@ -25,6 +25,7 @@ pub async fn run(opts: Options, me: String) -> anyhow::Result<()> {
         me,
         hub,
         connected: true,
+        log_file,
         ..WatchState::default()
     };
     let mut view = if std::io::stdout().is_terminal() {
@@ -81,6 +82,9 @@ pub async fn run(opts: Options, me: String) -> anyhow::Result<()> {
                 match event {
                     CommsEvent::Connected => {
                         state.connected = true;
+                        if let View::Terminal(term) = &mut view {
+                            term.repaint()?;
+                        }
                         state.event(format!("connected to {}", state.hub));
                         comms.request_status();
                     }
