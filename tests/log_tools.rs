@@ -621,3 +621,58 @@ async fn rotation_closes_each_file_cleanly_with_the_mission() {
     }
     assert_eq!(total, 160, "every message is in exactly one file");
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn log_info_calls_point_to_point_skips_what_they_are() {
+    use oberon_protocol::payloads::{VsiQuery, VSI_QUERY};
+    let scratch = Scratch::new("log-p2p");
+    let hub = Hub::start();
+    let dir = scratch.path("logs");
+    let args = [
+        "--log-dir",
+        dir.to_str().expect("utf-8"),
+        "--flush-interval",
+        "0.1",
+    ];
+    let logger = common::start_logger(&hub, "watcher", &args).await.proc;
+    let pid = hub.client("pid").await;
+    let _vsi = hub.client("vsi").await;
+    // Each broadcast is followed by a query to the VSI: a seq the logger never sees.
+    for i in 0..20u32 {
+        let h = Heading {
+            heading: f64::from(i),
+            sigma: 0.0,
+        };
+        pid.publish(&HEADING, &h).await.expect("publish");
+        let q = VsiQuery {
+            variable: "HEADING".into(),
+        };
+        pid.send_to("vsi", &VSI_QUERY, &q).await.expect("send_to");
+    }
+    assert!(pid.barrier(Duration::from_secs(5)).await);
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    assert!(Command::new("kill")
+        .args(["-TERM", &logger.pid().to_string()])
+        .status()
+        .expect("kill")
+        .success());
+    let mut logger = logger;
+    let ok = tokio::task::spawn_blocking(move || logger.child.wait().expect("wait"))
+        .await
+        .expect("join");
+    assert!(ok.success());
+    let file = std::fs::read_dir(&dir)
+        .expect("dir")
+        .next()
+        .expect("a log")
+        .expect("entry")
+        .path();
+    let out = oberon(&["log", "info", file.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let info = text(&out.stdout);
+    assert!(
+        info.contains("seq skips: 19 point-to-point, not logged (pid: 19)"),
+        "{info}"
+    );
+    assert!(!info.contains("lost"), "no loss reported: {info}");
+}

@@ -212,7 +212,21 @@ pub fn info_text(info: &LogInfo) -> String {
             .iter()
             .map(|(s, n)| format!("{s}: {n}"))
             .collect();
-        let _ = writeln!(out, "seq gaps:  {}", gaps.join(", "));
+        // A source's seq counts its point-to-point messages too, which the
+        // logger never receives: a skip is a loss only if the hub dropped
+        // frames for the logger.
+        let skipped: u64 = info.seq_gaps.values().sum();
+        let lost = info.drops.unwrap_or(0).min(skipped);
+        let text = if lost == 0 {
+            format!("{skipped} point-to-point, not logged ({})", gaps.join(", "))
+        } else {
+            format!(
+                "{} point-to-point, not logged, and {lost} lost (the hub's drops) ({})",
+                skipped - lost,
+                gaps.join(", ")
+            )
+        };
+        let _ = writeln!(out, "seq skips: {text}");
     }
     for (name, pairs) in &info.metadata {
         for (k, v) in pairs {
