@@ -86,7 +86,7 @@ async fn watch_in_a_terminal_shows_processes_and_joins_and_quits_on_q() {
     // `exec` so that the session ends when oberon does; `; sleep` would hide it.
     let tmux = Tmux::start(&format!("exec {OBERON} status --watch --hub {}", hub.addr));
     tmux.wait_for("the process table with alpha", |s| {
-        s.contains("CommHub") && s.contains("alpha") && s.contains("msg/s in")
+        s.contains("CommHub") && s.contains("alpha") && s.contains("sent/s")
     });
     let _beta = hub.client("beta").await;
     tmux.wait_for("beta's join in the event log and table", |s| {

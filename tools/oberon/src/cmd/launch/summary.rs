@@ -105,7 +105,7 @@ impl Report {
         let _ = writeln!(
             o,
             "{:<12} {:<16} {:>8} {:>10} {:>10}  ended",
-            "process", "pid", "restarts", "msgs out", "msgs in"
+            "process", "pid", "restarts", "msgs sent", "msgs recv"
         );
         let num = |v: Option<u64>| v.map_or("-".to_owned(), |n| n.to_string());
         for r in &self.rows {

@@ -174,7 +174,7 @@ pub fn table(status: &HubStatus, me: &str) -> String {
     let _ = writeln!(
         out,
         "{:<20} {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>7}  subscriptions",
-        "process", "address", "since", "msg/s in", "msg/s out", "B/s in", "B/s out", "drops"
+        "process", "address", "since", "sent/s", "recv/s", "B/s sent", "B/s recv", "drops"
     );
     for p in status.processes.iter().filter(|p| p.name != me) {
         let _ = writeln!(
