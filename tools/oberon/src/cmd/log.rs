@@ -49,7 +49,9 @@ pub enum Format {
 pub enum LogCommand {
     /// Start, end, counts and rates per name and source, sizes, drops, metadata.
     Info {
+        /// The log (.mcap).
         file: PathBuf,
+        /// Print one JSON document.
         #[arg(long)]
         json: bool,
         /// Read every chunk even when the file has its index.

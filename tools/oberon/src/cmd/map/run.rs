@@ -1,4 +1,4 @@
-//! `oberon map run --input FILE [--json] [--plot DIR]`.
+//! `oberon map run FILE [--json] [--plot DIR]` (`--input FILE` too).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -17,7 +17,10 @@ use serde_json::{json, Value};
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// JSONL event file (see docs/mapping.md) or an MCAP log of the suite.
-    #[arg(long, short = 'i', required_unless_present = "print_config")]
+    #[arg(value_name = "FILE", conflicts_with = "input")]
+    pub file: Option<PathBuf>,
+    /// The same as FILE (the older spelling).
+    #[arg(long, short = 'i', required_unless_present_any = ["print_config", "file"])]
     pub input: Option<PathBuf>,
     /// Print one JSON document instead of text.
     #[arg(long)]
@@ -38,7 +41,9 @@ pub struct RunArgs {
     pub filter: FilterArgs,
 }
 
-pub fn run(args: RunArgs) -> anyhow::Result<()> {
+pub fn run(mut args: RunArgs) -> anyhow::Result<()> {
+    // Files are positional everywhere; --input stays as an alias.
+    args.input = args.input.take().or(args.file.take());
     if args.print_config {
         let events = match &args.input {
             Some(p) if !super::input::is_mcap(p)? => super::input::read_events(p)?,
