@@ -26,6 +26,7 @@ pub mod net;
 mod options;
 mod outbox;
 pub mod pem;
+mod peer_kind;
 pub mod reader;
 pub mod stream;
 mod subscription;

@@ -73,19 +73,30 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
         }
         let mut reader = FrameReader::new(stream, opts.max_frame);
         // The whole handshake is bounded by `timeout` below.
-        let frame = reader
-            .read_frame(timeout)
-            .await
-            .map_err(|e| match (e, &inner.tls) {
-                // Over TLS a refused client certificate shows up here, as an
-                // alert in place of the hub's answer.
-                (ReadError::Io(e), Some(tls)) => tls_err(tls, &e),
-                (e, _) => ConnectError::Handshake {
-                    name: opts.name.clone(),
-                    hub: opts.hub.clone(),
-                    reason: format!("during the handshake: {e}"),
-                },
-            })?;
+        let not_a_hub = |bytes: &[u8]| {
+            crate::peer_kind::not_a_hub(bytes, opts.max_frame).map(|what| ConnectError::NotAHub {
+                name: opts.name.clone(),
+                hub: opts.hub.clone(),
+                what,
+            })
+        };
+        let frame = match reader.read_frame(timeout).await {
+            Ok(frame) => frame,
+            // Over TLS a refused client certificate shows up here, as an
+            // alert in place of the hub's answer.
+            Err(ReadError::Io(e)) if inner.tls.is_some() => {
+                return Err(tls_err(inner.tls.as_ref().expect("checked"), &e))
+            }
+            Err(e) => {
+                return Err(not_a_hub(reader.buffered()).unwrap_or_else(|| {
+                    ConnectError::Handshake {
+                        name: opts.name.clone(),
+                        hub: opts.hub.clone(),
+                        reason: format!("during the handshake: {e}"),
+                    }
+                }))
+            }
+        };
         let reply = HelloReply::decode(&frame).map_err(|e| ConnectError::Handshake {
             name: opts.name.clone(),
             hub: opts.hub.clone(),

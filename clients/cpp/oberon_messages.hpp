@@ -361,6 +361,61 @@ namespace oberon_messages {
         static PidSetpoint bincodeDeserialize(std::vector<uint8_t>);
     };
 
+    struct PlaybackCommand {
+
+        struct pause {
+            friend bool operator==(const pause&, const pause&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static pause bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct resume {
+            friend bool operator==(const resume&, const resume&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static resume bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct seek {
+            friend bool operator==(const seek&, const seek&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static seek bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct seek_by {
+            friend bool operator==(const seek_by&, const seek_by&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static seek_by bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct rate {
+            friend bool operator==(const rate&, const rate&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static rate bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct step {
+            friend bool operator==(const step&, const step&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static step bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        std::variant<pause, resume, seek, seek_by, rate, step> value;
+
+        friend bool operator==(const PlaybackCommand&, const PlaybackCommand&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static PlaybackCommand bincodeDeserialize(std::vector<uint8_t>);
+    };
+
+    struct PlaybackControl {
+        std::string target;
+        oberon_messages::PlaybackCommand command;
+        double value;
+
+        friend bool operator==(const PlaybackControl&, const PlaybackControl&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static PlaybackControl bincodeDeserialize(std::vector<uint8_t>);
+    };
+
     struct WorldLandmark {
         uint32_t id;
         double x;
@@ -577,6 +632,16 @@ namespace oberon_messages {
         friend bool operator==(const LoggerStatus&, const LoggerStatus&);
         std::vector<uint8_t> bincodeSerialize() const;
         static LoggerStatus bincodeDeserialize(std::vector<uint8_t>);
+    };
+
+    struct PlaybackClock {
+        uint64_t log_time;
+        double rate;
+        bool paused;
+
+        friend bool operator==(const PlaybackClock&, const PlaybackClock&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static PlaybackClock bincodeDeserialize(std::vector<uint8_t>);
     };
 
     struct PlaybackStatus {
@@ -2771,6 +2836,354 @@ oberon_messages::PidStatus serde::Deserializable<oberon_messages::PidStatus>::de
 
 namespace oberon_messages {
 
+    inline bool operator==(const PlaybackClock &lhs, const PlaybackClock &rhs) {
+        if (!(lhs.log_time == rhs.log_time)) { return false; }
+        if (!(lhs.rate == rhs.rate)) { return false; }
+        if (!(lhs.paused == rhs.paused)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackClock::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackClock>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackClock PlaybackClock::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackClock>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackClock>::serialize(const oberon_messages::PlaybackClock &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.log_time)>::serialize(obj.log_time, serializer);
+    serde::Serializable<decltype(obj.rate)>::serialize(obj.rate, serializer);
+    serde::Serializable<decltype(obj.paused)>::serialize(obj.paused, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackClock serde::Deserializable<oberon_messages::PlaybackClock>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::PlaybackClock obj;
+    obj.log_time = serde::Deserializable<decltype(obj.log_time)>::deserialize(deserializer);
+    obj.rate = serde::Deserializable<decltype(obj.rate)>::deserialize(deserializer);
+    obj.paused = serde::Deserializable<decltype(obj.paused)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand &lhs, const PlaybackCommand &rhs) {
+        if (!(lhs.value == rhs.value)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand PlaybackCommand::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand>::serialize(const oberon_messages::PlaybackCommand &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.value)>::serialize(obj.value, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand serde::Deserializable<oberon_messages::PlaybackCommand>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::PlaybackCommand obj;
+    obj.value = serde::Deserializable<decltype(obj.value)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand::pause &lhs, const PlaybackCommand::pause &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::pause::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand::pause>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand::pause PlaybackCommand::pause::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand::pause>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand::pause>::serialize(const oberon_messages::PlaybackCommand::pause &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand::pause serde::Deserializable<oberon_messages::PlaybackCommand::pause>::deserialize(Deserializer &deserializer) {
+    oberon_messages::PlaybackCommand::pause obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand::resume &lhs, const PlaybackCommand::resume &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::resume::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand::resume>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand::resume PlaybackCommand::resume::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand::resume>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand::resume>::serialize(const oberon_messages::PlaybackCommand::resume &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand::resume serde::Deserializable<oberon_messages::PlaybackCommand::resume>::deserialize(Deserializer &deserializer) {
+    oberon_messages::PlaybackCommand::resume obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand::seek &lhs, const PlaybackCommand::seek &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::seek::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand::seek>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand::seek PlaybackCommand::seek::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand::seek>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand::seek>::serialize(const oberon_messages::PlaybackCommand::seek &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand::seek serde::Deserializable<oberon_messages::PlaybackCommand::seek>::deserialize(Deserializer &deserializer) {
+    oberon_messages::PlaybackCommand::seek obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand::seek_by &lhs, const PlaybackCommand::seek_by &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::seek_by::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand::seek_by>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand::seek_by PlaybackCommand::seek_by::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand::seek_by>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand::seek_by>::serialize(const oberon_messages::PlaybackCommand::seek_by &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand::seek_by serde::Deserializable<oberon_messages::PlaybackCommand::seek_by>::deserialize(Deserializer &deserializer) {
+    oberon_messages::PlaybackCommand::seek_by obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand::rate &lhs, const PlaybackCommand::rate &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::rate::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand::rate>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand::rate PlaybackCommand::rate::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand::rate>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand::rate>::serialize(const oberon_messages::PlaybackCommand::rate &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand::rate serde::Deserializable<oberon_messages::PlaybackCommand::rate>::deserialize(Deserializer &deserializer) {
+    oberon_messages::PlaybackCommand::rate obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackCommand::step &lhs, const PlaybackCommand::step &rhs) {
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackCommand::step::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackCommand::step>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackCommand::step PlaybackCommand::step::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackCommand::step>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackCommand::step>::serialize(const oberon_messages::PlaybackCommand::step &obj, Serializer &serializer) {
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackCommand::step serde::Deserializable<oberon_messages::PlaybackCommand::step>::deserialize(Deserializer &deserializer) {
+    oberon_messages::PlaybackCommand::step obj;
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const PlaybackControl &lhs, const PlaybackControl &rhs) {
+        if (!(lhs.target == rhs.target)) { return false; }
+        if (!(lhs.command == rhs.command)) { return false; }
+        if (!(lhs.value == rhs.value)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> PlaybackControl::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<PlaybackControl>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline PlaybackControl PlaybackControl::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<PlaybackControl>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::PlaybackControl>::serialize(const oberon_messages::PlaybackControl &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.target)>::serialize(obj.target, serializer);
+    serde::Serializable<decltype(obj.command)>::serialize(obj.command, serializer);
+    serde::Serializable<decltype(obj.value)>::serialize(obj.value, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::PlaybackControl serde::Deserializable<oberon_messages::PlaybackControl>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::PlaybackControl obj;
+    obj.target = serde::Deserializable<decltype(obj.target)>::deserialize(deserializer);
+    obj.command = serde::Deserializable<decltype(obj.command)>::deserialize(deserializer);
+    obj.value = serde::Deserializable<decltype(obj.value)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
     inline bool operator==(const PlaybackStatus &lhs, const PlaybackStatus &rhs) {
         if (!(lhs.file == rhs.file)) { return false; }
         if (!(lhs.position_s == rhs.position_s)) { return false; }
@@ -3771,6 +4184,8 @@ template <> struct Schema<oberon_messages::LoggerStatus> { static constexpr uint
 template <> struct Schema<oberon_messages::PlaybackStatus> { static constexpr uint32_t id = 0x8d80d652; static constexpr const char *name = "PlaybackStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::AppStatus> { static constexpr uint32_t id = 0x6814ac12; static constexpr const char *name = "AppStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::Alarm> { static constexpr uint32_t id = 0xb56d02be; static constexpr const char *name = "Alarm"; static constexpr uint32_t version = 1; };
+template <> struct Schema<oberon_messages::PlaybackControl> { static constexpr uint32_t id = 0x214ae62f; static constexpr const char *name = "PlaybackControl"; static constexpr uint32_t version = 1; };
+template <> struct Schema<oberon_messages::PlaybackClock> { static constexpr uint32_t id = 0x866d2f8e; static constexpr const char *name = "PlaybackClock"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::KeyValues> { static constexpr uint32_t id = 0xf54ad626; static constexpr const char *name = "KeyValues"; static constexpr uint32_t version = 1; };
 
 // Message names and the payload type each carries.
@@ -3798,5 +4213,7 @@ struct LOGGER_STATUS { static constexpr const char *name = "LOGGER_STATUS"; usin
 struct PLAYBACK_STATUS { static constexpr const char *name = "PLAYBACK_STATUS"; using type = oberon_messages::PlaybackStatus; };
 struct APP_STATUS { static constexpr const char *name = "APP_STATUS"; using type = oberon_messages::AppStatus; };
 struct ALARM { static constexpr const char *name = "ALARM"; using type = oberon_messages::Alarm; };
+struct PLAYBACK_CONTROL { static constexpr const char *name = "PLAYBACK_CONTROL"; using type = oberon_messages::PlaybackControl; };
+struct PLAYBACK_CLOCK { static constexpr const char *name = "PLAYBACK_CLOCK"; using type = oberon_messages::PlaybackClock; };
 
 } // end of namespace oberon_catalogue

@@ -650,6 +650,99 @@ class PidStatus:
 
 
 @dataclass(frozen=True)
+class PlaybackClock:
+    log_time: st.uint64
+    rate: st.float64
+    paused: bool
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, PlaybackClock)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'PlaybackClock':
+        v, buffer = bincode.deserialize(input, PlaybackClock)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
+class PlaybackCommand:
+    VARIANTS = []  # type: typing.Sequence[typing.Type[PlaybackCommand]]
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, PlaybackCommand)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'PlaybackCommand':
+        v, buffer = bincode.deserialize(input, PlaybackCommand)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
+@dataclass(frozen=True)
+class PlaybackCommand__pause(PlaybackCommand):
+    INDEX = 0  # type: int
+    pass
+
+
+@dataclass(frozen=True)
+class PlaybackCommand__resume(PlaybackCommand):
+    INDEX = 1  # type: int
+    pass
+
+
+@dataclass(frozen=True)
+class PlaybackCommand__seek(PlaybackCommand):
+    INDEX = 2  # type: int
+    pass
+
+
+@dataclass(frozen=True)
+class PlaybackCommand__seek_by(PlaybackCommand):
+    INDEX = 3  # type: int
+    pass
+
+
+@dataclass(frozen=True)
+class PlaybackCommand__rate(PlaybackCommand):
+    INDEX = 4  # type: int
+    pass
+
+
+@dataclass(frozen=True)
+class PlaybackCommand__step(PlaybackCommand):
+    INDEX = 5  # type: int
+    pass
+
+PlaybackCommand.VARIANTS = [
+    PlaybackCommand__pause,
+    PlaybackCommand__resume,
+    PlaybackCommand__seek,
+    PlaybackCommand__seek_by,
+    PlaybackCommand__rate,
+    PlaybackCommand__step,
+]
+
+
+@dataclass(frozen=True)
+class PlaybackControl:
+    target: str
+    command: "PlaybackCommand"
+    value: st.float64
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, PlaybackControl)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'PlaybackControl':
+        v, buffer = bincode.deserialize(input, PlaybackControl)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
+@dataclass(frozen=True)
 class PlaybackStatus:
     file: str
     position_s: st.float64
@@ -998,6 +1091,8 @@ PAYLOAD_TYPES = [
     ("PlaybackStatus", 1, 0x8d80d652, PlaybackStatus),
     ("AppStatus", 1, 0x6814ac12, AppStatus),
     ("Alarm", 1, 0xb56d02be, Alarm),
+    ("PlaybackControl", 1, 0x214ae62f, PlaybackControl),
+    ("PlaybackClock", 1, 0x866d2f8e, PlaybackClock),
     ("KeyValues", 1, 0xf54ad626, KeyValues),
 ]
 
@@ -1027,4 +1122,6 @@ MESSAGES = [
     ("PLAYBACK_STATUS", 0x8d80d652),
     ("APP_STATUS", 0x6814ac12),
     ("ALARM", 0xb56d02be),
+    ("PLAYBACK_CONTROL", 0x214ae62f),
+    ("PLAYBACK_CLOCK", 0x866d2f8e),
 ]

@@ -5,12 +5,14 @@
 
 mod hub;
 mod map;
+mod playback;
 mod services;
 mod sonar;
 mod vehicle;
 
 pub use hub::*;
 pub use map::*;
+pub use playback::*;
 pub use services::*;
 pub use sonar::*;
 pub use vehicle::*;
@@ -125,6 +127,8 @@ payload_types! {
     PlaybackStatus => "PlaybackStatus",
     AppStatus => "AppStatus",
     Alarm => "Alarm",
+    PlaybackControl => "PlaybackControl",
+    PlaybackClock => "PlaybackClock",
     KeyValues => "KeyValues",
 }
 
@@ -193,6 +197,10 @@ catalogue! {
         "A process's health: tick and message rates, handler times, inbox depth, warnings.";
     ALARM: Alarm, from ["any"], "on event",
         "An alarm raised by a process: how bad, what is wrong, the value.";
+    PLAYBACK_CONTROL: PlaybackControl, from ["any"], "on command",
+        "Pause, resume, seek, step or change the rate of a running playback.";
+    PLAYBACK_CLOCK: PlaybackClock, from ["play"], "10 Hz with --clock",
+        "The log's time during playback, for apps that run on log time.";
 }
 
 /// The payload type of a known message name.

@@ -13,3 +13,11 @@ pub fn block_on<F: Future>(future: F) -> anyhow::Result<F::Output> {
 }
 
 pub use oberon_app::signal::shutdown_signal;
+
+/// Completes at `deadline`, or never without one (`--duration` unset).
+pub async fn until(deadline: Option<tokio::time::Instant>) {
+    match deadline {
+        Some(d) => tokio::time::sleep_until(d).await,
+        None => std::future::pending().await,
+    }
+}

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub use oberon_app::args as client_args;
+pub mod connect_hint;
 pub mod gpf;
 pub mod hub;
 pub mod launch;
@@ -9,7 +10,9 @@ pub mod logger;
 pub mod map;
 pub mod msg;
 pub mod msg_gen;
+pub mod name_globs;
 pub mod pid;
+pub mod pipe;
 pub mod play;
 pub mod psd;
 pub mod publish;
@@ -18,6 +21,7 @@ pub mod sim;
 pub mod sonar;
 pub mod spy;
 pub mod status;
+pub mod topic;
 pub mod vsi;
 
 use std::path::PathBuf;
