@@ -4,7 +4,9 @@
 
 use oberon_protocol::payloads::{PidAxis, PidGains, PidMode, PidSetpoint, PidStatus, ThrusterCmd};
 
-use crate::control::{wrap_pi, Pid};
+use oberon_protocol::units::wrap_pi;
+
+use crate::control::Pid;
 use crate::helm::{DeadReckoning, Helm};
 use crate::settings::Settings;
 
@@ -48,7 +50,7 @@ impl Autopilot {
         Autopilot {
             mode: s.mode,
             heading_pid: Pid::new(s.heading_loop),
-            depth_pid: Pid::new(s.depth_loop),
+            depth_pid: Pid::with_derivative_filter(s.depth_loop, s.depth_derivative_filter),
             helm: Helm::new(s.helm.clone()),
             dr: DeadReckoning::new(s.helm.model, s.helm.start),
             surge_limit: s.surge_limit,

@@ -1,6 +1,8 @@
-//! One PID loop with derivative on the measurement, conditional-integration
-//! anti-windup and output limits.
+//! One PID loop with derivative on the measurement (low-passed, so that a
+//! noisy sensor does not flip the output at every step), conditional-
+//! integration anti-windup and output limits.
 
+use oberon_protocol::units::wrap_pi;
 use serde::{Deserialize, Serialize};
 
 /// Gains and limits of one loop (`[pid.heading]`, `[pid.depth]`).
@@ -23,6 +25,9 @@ pub struct Pid {
     integral: f64,
     last_measurement: Option<f64>,
     last_output: f64,
+    /// Time constant of the derivative's low pass, seconds (0: none).
+    derivative_filter: f64,
+    derivative: f64,
 }
 
 impl Pid {
@@ -32,6 +37,20 @@ impl Pid {
             integral: 0.0,
             last_measurement: None,
             last_output: 0.0,
+            derivative_filter: 0.0,
+            derivative: 0.0,
+        }
+    }
+
+    /// The loop with its derivative low-passed at time constant `tf`
+    /// seconds. A sensor slower than the loop (10 Hz depth in a 20 Hz
+    /// loop) makes the raw derivative alternate between 0 and twice the
+    /// noise's slope; kd turns that into full thrust one way, then the
+    /// other. The low pass averages it over about tf.
+    pub fn with_derivative_filter(settings: LoopSettings, tf: f64) -> Pid {
+        Pid {
+            derivative_filter: if tf.is_finite() { tf.max(0.0) } else { 0.0 },
+            ..Pid::new(settings)
         }
     }
 
@@ -47,6 +66,7 @@ impl Pid {
         self.integral = 0.0;
         self.last_measurement = None;
         self.last_output = 0.0;
+        self.derivative = 0.0;
     }
 
     pub fn integral_term(&self) -> f64 {
@@ -66,10 +86,12 @@ impl Pid {
     /// step (wrapped too), `dt` seconds since the last step.
     pub fn step(&mut self, error: f64, measurement_change: Option<f64>, dt: f64) -> f64 {
         let s = self.settings;
-        let derivative = match measurement_change {
-            Some(d) if dt > 0.0 => -d / dt,
-            _ => 0.0,
-        };
+        if let Some(d) = measurement_change.filter(|_| dt > 0.0) {
+            // First-order low pass, backward Euler: y += dt / (tf + dt) * (x - y).
+            let raw = -d / dt;
+            self.derivative += dt / (self.derivative_filter + dt) * (raw - self.derivative);
+        }
+        let derivative = self.derivative;
         // Anti-windup by conditional integration: while the output is
         // saturated, integrate only errors that drive it out of saturation.
         let saturated_high = self.last_output >= s.limit && error > 0.0;
@@ -98,21 +120,9 @@ impl Pid {
     }
 }
 
-/// An angle wrapped to (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
 
     fn loop_settings() -> LoopSettings {
         LoopSettings {
@@ -126,9 +136,6 @@ mod tests {
 
     #[test]
     fn heading_error_is_wrapped() {
-        assert_eq!(wrap_pi(PI), PI);
-        assert_eq!(wrap_pi(-PI), PI);
-        assert!((wrap_pi(0.1 - (2.0 * PI - 0.1)) - 0.2).abs() < 1e-12);
         let mut pid = Pid::new(LoopSettings {
             ki: 0.0,
             limit: 10.0,
@@ -163,6 +170,34 @@ mod tests {
         // The error reverses: the output leaves saturation at once.
         let out = pid.step(-0.2, None, 0.05);
         assert!(out < 0.5 - 0.4, "{out}");
+    }
+
+    #[test]
+    fn the_filtered_derivative_follows_a_ramp_and_smooths_a_kick() {
+        let pd = LoopSettings {
+            kp: 0.0,
+            ki: 0.0,
+            kd: 1.0,
+            limit: 10.0,
+            integral_limit: 0.0,
+        };
+        let mut raw = Pid::new(pd);
+        let mut filtered = Pid::with_derivative_filter(pd, 0.5);
+        // A measurement that flips by 0.02 at every step, as noise does.
+        let mut worst = [0.0f64; 2];
+        for i in 0..40 {
+            let m = if i % 2 == 0 { 0.0 } else { 0.02 };
+            worst[0] = worst[0].max(raw.step_measured(0.0, m, 0.05).abs());
+            worst[1] = worst[1].max(filtered.step_measured(0.0, m, 0.05).abs());
+        }
+        assert!((worst[0] - 0.4).abs() < 1e-9, "{worst:?}");
+        assert!(worst[1] < 0.4 / 4.0, "{worst:?}");
+        // A steady ramp of 0.1 per second: both settle on -0.1.
+        let mut out = 0.0;
+        for i in 0..200 {
+            out = filtered.step_measured(0.0, 0.005 * i as f64, 0.05);
+        }
+        assert!((out + 0.1).abs() < 1e-3, "{out}");
     }
 
     #[test]

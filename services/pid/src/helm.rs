@@ -3,8 +3,8 @@
 //! for a time, then the next. Position comes from dead reckoning: the
 //! surge model driven by the demanded thrust, along the gyro heading.
 
-use crate::control::wrap_pi;
 use crate::settings::{HelmSettings, ModelSettings};
+use oberon_protocol::units::wrap_pi;
 
 /// Where the helm is in its circuit.
 #[derive(Debug, Clone, Copy, PartialEq)]

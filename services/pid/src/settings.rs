@@ -37,6 +37,11 @@ pub struct Settings {
     pub surge_limit: f64,
     pub heading_loop: LoopSettings,
     pub depth_loop: LoopSettings,
+    /// Time constant of the low pass on the depth loop's derivative,
+    /// seconds (0: none): depth comes at 10 Hz with noise, and the raw
+    /// derivative flipped the vertical thruster at almost every step.
+    #[serde(deserialize_with = "units::seconds")]
+    pub depth_derivative_filter: f64,
     pub helm: HelmSettings,
 }
 
@@ -159,6 +164,7 @@ impl Default for Settings {
                 limit: 0.6,
                 integral_limit: 0.3,
             },
+            depth_derivative_filter: 0.5,
             helm: HelmSettings::default(),
         }
     }
@@ -251,6 +257,12 @@ impl Settings {
         )?;
         check_loop("heading_loop", &self.heading_loop)?;
         check_loop("depth_loop", &self.depth_loop)?;
+        check(
+            "depth_derivative_filter",
+            self.depth_derivative_filter,
+            self.depth_derivative_filter >= 0.0 && self.depth_derivative_filter <= 1e3,
+            "a time in [0, 1000] s",
+        )?;
         let h = &self.helm;
         for (i, w) in h.waypoints.iter().enumerate() {
             if !(w[0].is_finite() && w[1].is_finite()) {

@@ -2,8 +2,9 @@
 //! bus: step responses settle without sustained oscillation, and the helm
 //! flies the pool trial's circuit (from missions/pool-trial.toml).
 
-use oberon_pid::{wrap_pi, Autopilot, Sensed, Settings};
+use oberon_pid::{Autopilot, Sensed, Settings};
 use oberon_protocol::payloads::{PidMode, PidSetpoint};
+use oberon_protocol::units::wrap_pi;
 use oberon_sim::{Thrust, Vehicle, VehicleParams};
 
 const DT: f64 = 0.05;

@@ -6,6 +6,7 @@
 
 use oberon_protocol::payloads::{SimTruth, ThrusterCmd};
 use oberon_protocol::units::de as units;
+use oberon_protocol::units::wrap_pi;
 use serde::{Deserialize, Serialize};
 
 /// Physical constants of the vehicle (Oberon-sized; SI units).
@@ -161,6 +162,25 @@ impl Vehicle {
         }
     }
 
+    /// The vehicle where an earlier sim's last truth left it: position,
+    /// heading, surge and yaw rate (SIM_TRUTH has no heave rate: it starts
+    /// at 0). None for a truth with a non-finite value; a position outside
+    /// the pool is moved to its edge.
+    pub fn resumed(params: VehicleParams, truth: &SimTruth, pool: [f64; 3]) -> Option<Vehicle> {
+        let t = truth;
+        if ![t.x, t.y, t.depth, t.psi, t.surge, t.yaw_rate]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return None;
+        }
+        let mut v = Vehicle::new(params, [t.x, t.y, t.depth, wrap_pi(t.psi)], pool);
+        v.u = t.surge;
+        v.r = t.yaw_rate;
+        v.keep_in_pool();
+        Some(v)
+    }
+
     /// Advances `dt` seconds under constant `thrust`.
     pub fn advance(&mut self, thrust: Thrust, dt: f64) {
         if !(dt.is_finite() && dt > 0.0) {
@@ -223,17 +243,6 @@ impl Vehicle {
             surge: self.u,
             yaw_rate: self.r,
         }
-    }
-}
-
-/// An angle wrapped to (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
     }
 }
 
@@ -315,11 +324,29 @@ mod tests {
     }
 
     #[test]
-    fn wrap_is_half_open() {
-        use std::f64::consts::PI;
-        assert_eq!(wrap_pi(PI), PI);
-        assert_eq!(wrap_pi(-PI), PI);
-        assert!((wrap_pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
-        assert!((wrap_pi(0.1) - 0.1).abs() < 1e-15);
+    fn a_resumed_vehicle_carries_on_from_the_truth() {
+        let mut v = vehicle();
+        v.advance(
+            Thrust {
+                port: 1.0,
+                starboard: 0.8,
+                vertical: 0.5,
+            },
+            5.0,
+        );
+        let r = Vehicle::resumed(v.params, &v.truth(), v.pool).expect("finite");
+        assert_eq!(r.truth(), v.truth());
+        let bad = SimTruth {
+            x: f64::NAN,
+            ..v.truth()
+        };
+        assert!(Vehicle::resumed(v.params, &bad, v.pool).is_none());
+        let outside = SimTruth {
+            x: -40.0,
+            depth: 9.0,
+            ..v.truth()
+        };
+        let r = Vehicle::resumed(v.params, &outside, v.pool).expect("finite");
+        assert_eq!((r.x, r.depth), (WALL_MARGIN, v.pool[2]));
     }
 }

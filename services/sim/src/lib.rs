@@ -2,103 +2,103 @@
 //! truth. The default world is the thesis's pool trial (section 6.3.1): a
 //! 50 m x 20 m pool with six point targets in a ring and the vehicle starting
 //! at (5, 3). 2.5-D dynamics (surge, yaw, heave) are driven by THRUSTER_CMD;
-//! the sim publishes SIM_TRUTH (50 Hz) and SIM_WORLD (1 Hz).
+//! the sim publishes SIM_TRUTH (50 Hz) and SIM_WORLD (1 Hz). Its state
+//! survives a restart: it checkpoints SIM_TRUTH to the VSI point to point
+//! and, at start, asks for it back (see `resume`).
 //!
 //! It must not estimate, filter or control anything: sensors (sampler,
 //! sonar) and the controller (pid) are separate processes that see the world
 //! only through the messages they receive.
 
 mod dynamics;
+mod resume;
 mod settings;
 
 pub use dynamics::{Thrust, Vehicle, VehicleParams};
 pub use settings::{Settings, SettingsError};
 
-use std::future::Future;
+use oberon_app::{App, AppError, Context, Mail, Tick, TickId};
+use oberon_protocol::payloads::{SimWorld, SIM_TRUTH, SIM_WORLD, THRUSTER_CMD, VSI_REPLY};
 
-use oberon_client::{Comms, ConnectError, Options, PublishError};
-use oberon_protocol::payloads::{SIM_TRUTH, SIM_WORLD, THRUSTER_CMD};
-use tokio::time::{Instant, MissedTickBehavior};
+use resume::Resume;
 
-/// How the sim process runs: where the hub is, how fast mission time runs,
-/// and the mission's `[sim]` section.
-#[derive(Debug, Clone)]
-pub struct Config {
-    pub comms: Options,
-    /// Mission seconds per wall-clock second (1 = real time).
-    pub time_scale: f64,
-    pub settings: Settings,
+/// The sim as an app: the vehicle stepped on the truth tick.
+#[derive(Debug)]
+pub struct Sim {
+    s: Settings,
+    world: SimWorld,
+    vehicle: Vehicle,
+    resume: Resume,
+    /// Mission time and thrust of the last command: without one for
+    /// `command_timeout` the thrusters stop, as a real vehicle's watchdog
+    /// would.
+    last_command: Option<(f64, Thrust)>,
+    truth_tick: TickId,
+    world_tick: TickId,
+    checkpoint_tick: TickId,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error(transparent)]
-    Publish(#[from] PublishError),
-    #[error("sim: bad settings: {0}")]
-    Settings(#[from] SettingsError),
-}
+impl App for Sim {
+    type Settings = Settings;
 
-/// Runs the sim until `shutdown` completes.
-pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(), Error> {
-    config.settings.validate()?;
-    let s = &config.settings;
-    let scale = config.time_scale;
-    let comms = Comms::connect(config.comms.clone()).await?;
-    let mut commands = comms.subscribe(&THRUSTER_CMD);
-    commands.ready().await;
-    let world = s.world();
-    let mut vehicle = Vehicle::new(s.vehicle, s.start_state(), s.pool);
-    let mut truth_tick = interval(1.0 / s.truth_rate, scale);
-    let mut world_tick = interval(1.0 / s.world_rate, scale);
-    // Mission time of the last command: without one for `command_timeout`
-    // the thrusters stop, as a real vehicle's watchdog would.
-    let mut last_command: Option<(Instant, Thrust)> = None;
-    let mut last_step = Instant::now();
-    tracing::info!(
-        x = s.start[0],
-        y = s.start[1],
-        targets = world.landmarks.len(),
-        "sim running"
-    );
-    tokio::pin!(shutdown);
-    loop {
-        tokio::select! {
-            _ = &mut shutdown => break,
-            msg = commands.recv() => match msg {
-                Some(Ok(m)) => last_command = Some((Instant::now(), Thrust::from_cmd(&m.value))),
-                Some(Err(e)) => tracing::warn!("ignoring THRUSTER_CMD: {e}"),
-                None => break,
-            },
-            _ = truth_tick.tick() => {
-                let now = Instant::now();
-                // Integrate the mission time that really passed, so that a
-                // late tick does not slow the vehicle down.
-                let dt = (now - last_step).as_secs_f64() * scale;
-                last_step = now;
-                let thrust = match last_command {
-                    Some((at, t)) if (now - at).as_secs_f64() * scale <= s.command_timeout => t,
-                    _ => Thrust::default(),
-                };
-                vehicle.advance(thrust, dt.min(1.0));
-                comms.publish(&SIM_TRUTH, &vehicle.truth()).await?;
-            }
-            _ = world_tick.tick() => {
-                comms.publish(&SIM_WORLD, &world).await?;
+    async fn start(s: Settings, ctx: &mut Context) -> Result<Self, AppError> {
+        s.validate()
+            .map_err(|e| ctx.fail(format!("bad settings: {e}")))?;
+        ctx.subscribe(&THRUSTER_CMD);
+        if !s.resume_from.is_empty() {
+            ctx.subscribe(&VSI_REPLY).from(&s.resume_from);
+        }
+        let world = s.world();
+        tracing::info!(
+            x = s.start[0],
+            y = s.start[1],
+            targets = world.landmarks.len(),
+            "sim running"
+        );
+        Ok(Sim {
+            vehicle: Vehicle::new(s.vehicle, s.start_state(), s.pool),
+            resume: Resume::new(&s),
+            world,
+            last_command: None,
+            truth_tick: ctx.every(1.0 / s.truth_rate),
+            world_tick: ctx.every(1.0 / s.world_rate),
+            checkpoint_tick: ctx.every(1.0 / s.checkpoint_rate),
+            s,
+        })
+    }
+
+    async fn on_mail(&mut self, ctx: &mut Context, mail: &Mail) -> Result<(), AppError> {
+        if let Some(cmd) = mail.get(&THRUSTER_CMD) {
+            self.last_command = Some((ctx.now(), Thrust::from_cmd(cmd)));
+        } else if let Some(reply) = mail.get(&VSI_REPLY) {
+            if let Some(v) = self.resume.on_reply(ctx, reply, &self.s) {
+                self.vehicle = v;
             }
         }
+        Ok(())
     }
-    comms.close().await;
-    Ok(())
-}
 
-/// A tick every `period` mission seconds. Missed ticks burst, so that the
-/// average rate holds on a busy machine (each step integrates the time
-/// that really passed, so a burst costs nothing in accuracy).
-fn interval(period: f64, scale: f64) -> tokio::time::Interval {
-    // Bounded: a validated rate at an extreme time scale never panics here.
-    let mut i = tokio::time::interval(oberon_protocol::units::period(period / scale));
-    i.set_missed_tick_behavior(MissedTickBehavior::Burst);
-    i
+    async fn on_tick(&mut self, ctx: &mut Context, tick: Tick) -> Result<(), AppError> {
+        // Nothing moves or is published before the start state is known.
+        if !self.resume.ready(ctx, &self.s).await? {
+            return Ok(());
+        }
+        if tick.id == self.truth_tick {
+            let thrust = match self.last_command {
+                Some((at, t)) if ctx.now() - at <= self.s.command_timeout => t,
+                _ => Thrust::default(),
+            };
+            // tick.dt is the mission time that really passed, so a late tick
+            // does not slow the vehicle down.
+            self.vehicle.advance(thrust, tick.dt.min(1.0));
+            ctx.publish(&SIM_TRUTH, &self.vehicle.truth()).await?;
+        } else if tick.id == self.world_tick {
+            ctx.publish(&SIM_WORLD, &self.world).await?;
+        } else if tick.id == self.checkpoint_tick {
+            self.resume
+                .checkpoint(ctx, &self.s, &self.vehicle.truth())
+                .await;
+        }
+        Ok(())
+    }
 }

@@ -34,6 +34,17 @@ pub struct Settings {
     /// Without a THRUSTER_CMD for this long (mission seconds) the thrusters stop.
     #[serde(deserialize_with = "units::seconds")]
     pub command_timeout: f64,
+    /// The process that keeps the sim's state across a restart (the VSI
+    /// stores what is sent to it): the sim sends it SIM_TRUTH point to
+    /// point at `checkpoint_rate` and asks it back at start. Empty: a
+    /// restarted sim starts from `start` again.
+    pub resume_from: String,
+    /// Checkpoints a second, Hz (mission time).
+    #[serde(deserialize_with = "units::hertz")]
+    pub checkpoint_rate: f64,
+    /// How long a starting sim waits for the checkpoint, wall milliseconds.
+    #[serde(deserialize_with = "units::milliseconds")]
+    pub resume_wait_ms: f64,
     pub vehicle: VehicleParams,
 }
 
@@ -61,6 +72,9 @@ impl Default for Settings {
             truth_rate: 50.0,
             world_rate: 1.0,
             command_timeout: 1.0,
+            resume_from: "vsi".into(),
+            checkpoint_rate: 10.0,
+            resume_wait_ms: 500.0,
             vehicle: VehicleParams::default(),
         }
     }
@@ -122,6 +136,16 @@ impl Settings {
         rate("truth_rate", self.truth_rate)?;
         rate("world_rate", self.world_rate)?;
         positive("command_timeout", self.command_timeout)?;
+        rate("checkpoint_rate", self.checkpoint_rate)?;
+        positive("resume_wait_ms", self.resume_wait_ms)?;
+        if !(self.resume_from.is_empty()
+            || oberon_protocol::names::is_process_name(&self.resume_from))
+        {
+            return Err(bad(
+                "resume_from",
+                format!("{:?} is not a process name", self.resume_from),
+            ));
+        }
         self.vehicle
             .check()
             .map_err(|(key, message)| bad(format!("vehicle.{key}"), message))
@@ -133,7 +157,7 @@ impl Settings {
             self.start[0],
             self.start[1],
             self.start_depth,
-            crate::dynamics::wrap_pi(self.start_heading_deg.to_radians()),
+            oberon_protocol::units::wrap_pi(self.start_heading_deg.to_radians()),
         ]
     }
 

@@ -14,92 +14,51 @@ mod board;
 
 pub use board::{Blackboard, Settings, SettingsError};
 
-use std::future::Future;
-
-use oberon_client::{Comms, ConnectError, Options, PublishError, RawMessage};
-use oberon_protocol::codec;
-use oberon_protocol::payloads::{VsiQuery, VSI_QUERY, VSI_REPLY};
-use tokio::sync::mpsc;
+use oberon_app::{App, AppError, Context, Mail};
+use oberon_protocol::payloads::{VSI_QUERY, VSI_REPLY};
 use tokio::time::Instant;
 
-#[derive(Debug, Clone)]
-pub struct Config {
-    pub comms: Options,
-    /// Mission seconds per wall-clock second: ages are reported in mission time.
-    pub time_scale: f64,
-    pub settings: Settings,
+/// The VSI as an app: every stored variable and every query in one inbox,
+/// so a query is answered with what arrived before it.
+#[derive(Debug)]
+pub struct Vsi {
+    board: Blackboard,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error(transparent)]
-    Publish(#[from] PublishError),
-    #[error("vsi: bad settings: {0}")]
-    Settings(#[from] SettingsError),
-}
+impl App for Vsi {
+    type Settings = Settings;
 
-/// Runs the VSI until `shutdown` completes.
-pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(), Error> {
-    config.settings.validate()?;
-    let comms = Comms::connect(config.comms.clone()).await?;
-    let (tx, mut rx) = mpsc::channel::<RawMessage>(1024);
-    let mut feeds = Vec::new();
-    for glob in &config.settings.variables {
-        feeds.push(comms.subscribe_raw(glob));
-    }
-    // Point-to-point messages reach a subscription whatever its source
-    // filter, and broadcasts never come back to their sender: so this one
-    // sees exactly what is sent to us (queries and fed variables).
-    feeds.push(comms.subscribe_raw("*").from(comms.name()));
-    let mut forwarders = Vec::new();
-    for mut feed in feeds {
-        feed.ready().await;
-        let tx = tx.clone();
-        forwarders.push(tokio::spawn(async move {
-            while let Some(item) = feed.recv().await {
-                match item {
-                    Ok(m) => {
-                        if tx.send(m).await.is_err() {
-                            return;
-                        }
-                    }
-                    Err(e) => tracing::warn!("vsi: {e}"),
-                }
-            }
-        }));
-    }
-    drop(tx);
-    let mut board = Blackboard::new(config.time_scale);
-    tracing::info!(variables = ?config.settings.variables, "vsi ready");
-    tokio::pin!(shutdown);
-    loop {
-        tokio::select! {
-            _ = &mut shutdown => break,
-            msg = rx.recv() => {
-                let Some(msg) = msg else { break };
-                let h = msg.header();
-                if h.name == VSI_QUERY.name() {
-                    match codec::decode_exact::<VsiQuery>(msg.payload(), "VSI_QUERY") {
-                        Ok(q) => {
-                            let reply = board.reply(&q.variable, Instant::now());
-                            let asker = h.source.to_owned();
-                            if let Err(e) = comms.send_to(&asker, &VSI_REPLY, &reply).await {
-                                tracing::warn!("cannot answer {asker}: {e}");
-                            }
-                        }
-                        Err(e) => tracing::warn!("bad VSI_QUERY from {}: {e}", h.source),
-                    }
-                } else if h.name != VSI_REPLY.name() {
-                    board.store(&h, msg.payload(), Instant::now());
-                }
-            }
+    async fn start(s: Settings, ctx: &mut Context) -> Result<Self, AppError> {
+        s.validate()
+            .map_err(|e| ctx.fail(format!("bad settings: {e}")))?;
+        // Queries only point to point: the source filter keeps out a
+        // broadcast VSI_QUERY (point-to-point mail passes any filter).
+        let me = ctx.name().to_owned();
+        ctx.subscribe(&VSI_QUERY).from(&me);
+        for glob in &s.variables {
+            ctx.subscribe_raw(glob);
         }
+        // Broadcasts never come back to their sender, so this one sees
+        // exactly what is sent to us (fed variables, checkpoints).
+        ctx.subscribe_raw("*").from(&me);
+        tracing::info!(variables = ?s.variables, "vsi ready");
+        Ok(Vsi {
+            // Ages are reported in mission time.
+            board: Blackboard::new(ctx.clock().scale()),
+        })
     }
-    for f in forwarders {
-        f.abort();
+
+    async fn on_mail(&mut self, ctx: &mut Context, mail: &Mail) -> Result<(), AppError> {
+        if let Some(q) = mail.get(&VSI_QUERY) {
+            let reply = self.board.reply(&q.variable, Instant::now());
+            let asker = mail.source().to_owned();
+            if let Err(e) = ctx.send_to(&asker, &VSI_REPLY, &reply).await {
+                ctx.warn(format!("cannot answer {asker}: {e}"));
+            }
+        } else if !mail.is(&VSI_REPLY) && !mail.is(&VSI_QUERY) {
+            self.board
+                .store(&mail.header(), mail.frame().payload(), Instant::now());
+        }
+        Ok(())
     }
-    comms.close().await;
-    Ok(())
 }

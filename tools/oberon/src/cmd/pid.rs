@@ -2,7 +2,7 @@
 
 use clap::Args;
 
-use super::launch::VehicleArgs;
+use super::launch::{run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct PidArgs {
@@ -11,14 +11,5 @@ pub struct PidArgs {
 }
 
 pub fn run(args: PidArgs) -> anyhow::Result<()> {
-    let name = args.common.name_or("pid");
-    let _log = crate::logging::init(&name);
-    let mission = super::launch::mission::load(args.common.mission.as_deref())?;
-    let config = oberon_pid::Config {
-        comms: args.common.client.options(&name)?,
-        time_scale: mission.info.time_scale,
-        settings: mission.pid,
-    };
-    crate::runtime::block_on(oberon_pid::run(config, crate::runtime::shutdown_signal()))??;
-    Ok(())
+    run_builtin::<oberon_pid::Controller>(&args.common, "pid", |m| m.pid.clone())
 }

@@ -2,7 +2,7 @@
 
 use clap::Args;
 
-use super::launch::VehicleArgs;
+use super::launch::{run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct VsiArgs {
@@ -11,14 +11,5 @@ pub struct VsiArgs {
 }
 
 pub fn run(args: VsiArgs) -> anyhow::Result<()> {
-    let name = args.common.name_or("vsi");
-    let _log = crate::logging::init(&name);
-    let mission = super::launch::mission::load(args.common.mission.as_deref())?;
-    let config = oberon_vsi::Config {
-        comms: args.common.client.options(&name)?,
-        time_scale: mission.info.time_scale,
-        settings: mission.vsi,
-    };
-    crate::runtime::block_on(oberon_vsi::run(config, crate::runtime::shutdown_signal()))??;
-    Ok(())
+    run_builtin::<oberon_vsi::Vsi>(&args.common, "vsi", |m| m.vsi.clone())
 }
