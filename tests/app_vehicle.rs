@@ -17,10 +17,11 @@ use suite_support::{kill, mission, Launch};
 const TIME_SCALE: f64 = 4.0;
 /// Commands counted while holding depth (7 mission seconds at 20 Hz).
 const COMMANDS: usize = 140;
-/// Measured on the unfiltered loop: 62, 71 and 68 sign changes of the
-/// vertical command in 140 commands. With the derivative low-passed: 1 to
-/// 6. The bound sits well below the first and clear of the second.
-const MAX_SIGN_CHANGES: usize = 20;
+/// Measured with this test: the unfiltered loop (d9ba653) made 61 sign
+/// changes of the vertical command in 140 commands; with the derivative
+/// low-passed (two stages, 0.8 s in all) 0, 0 and 2 in three runs. The
+/// bound sits well below the first and clear of the second.
+const MAX_SIGN_CHANGES: usize = 15;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn holding_depth_does_not_flip_the_vertical_thruster() {
@@ -132,6 +133,7 @@ async fn a_restarted_sim_resumes_where_the_vehicle_was() {
     // sim's drag of 20 u + 100 u|u|); at most that over the mission time of
     // the gap, plus a margin for the step that stamps the first truth.
     let explained = 0.6 * gap + 0.1;
+    eprintln!("a jump of {jump:.3} m over a gap of {gap:.2} mission seconds");
     assert!(
         jump <= explained,
         "the vehicle jumped {jump:.2} m from ({:.2}, {:.2}) to ({:.2}, {:.2}) over {gap:.2} \

@@ -27,7 +27,8 @@ pub struct Pid {
     last_output: f64,
     /// Time constant of the derivative's low pass, seconds (0: none).
     derivative_filter: f64,
-    derivative: f64,
+    /// The two stages of the low pass; the second is the derivative used.
+    derivative: [f64; 2],
 }
 
 impl Pid {
@@ -38,7 +39,7 @@ impl Pid {
             last_measurement: None,
             last_output: 0.0,
             derivative_filter: 0.0,
-            derivative: 0.0,
+            derivative: [0.0; 2],
         }
     }
 
@@ -66,7 +67,7 @@ impl Pid {
         self.integral = 0.0;
         self.last_measurement = None;
         self.last_output = 0.0;
-        self.derivative = 0.0;
+        self.derivative = [0.0; 2];
     }
 
     pub fn integral_term(&self) -> f64 {
@@ -87,11 +88,15 @@ impl Pid {
     pub fn step(&mut self, error: f64, measurement_change: Option<f64>, dt: f64) -> f64 {
         let s = self.settings;
         if let Some(d) = measurement_change.filter(|_| dt > 0.0) {
-            // First-order low pass, backward Euler: y += dt / (tf + dt) * (x - y).
-            let raw = -d / dt;
-            self.derivative += dt / (self.derivative_filter + dt) * (raw - self.derivative);
+            // Two first-order stages of tf/2 each (backward Euler,
+            // y += dt / (tau + dt) * (x - y)): the same lag as one stage of
+            // tf, but noise at the sensor's rate falls twice as steeply.
+            let alpha = dt / (self.derivative_filter / 2.0 + dt);
+            let [first, second] = &mut self.derivative;
+            *first += alpha * (-d / dt - *first);
+            *second += alpha * (*first - *second);
         }
-        let derivative = self.derivative;
+        let derivative = self.derivative[1];
         // Anti-windup by conditional integration: while the output is
         // saturated, integrate only errors that drive it out of saturation.
         let saturated_high = self.last_output >= s.limit && error > 0.0;

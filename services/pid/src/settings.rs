@@ -39,7 +39,8 @@ pub struct Settings {
     pub depth_loop: LoopSettings,
     /// Time constant of the low pass on the depth loop's derivative,
     /// seconds (0: none): depth comes at 10 Hz with noise, and the raw
-    /// derivative flipped the vertical thruster at almost every step.
+    /// derivative flipped the vertical thruster at almost every step. 0.8 s
+    /// keeps the depth step test's 2 cm envelope from 30 s; 1 s does not.
     #[serde(deserialize_with = "units::seconds")]
     pub depth_derivative_filter: f64,
     pub helm: HelmSettings,
@@ -164,7 +165,7 @@ impl Default for Settings {
                 limit: 0.6,
                 integral_limit: 0.3,
             },
-            depth_derivative_filter: 0.5,
+            depth_derivative_filter: 0.8,
             helm: HelmSettings::default(),
         }
     }
