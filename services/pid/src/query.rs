@@ -139,3 +139,75 @@ impl VsiReader {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reply(variable: &str, value: f64, age: f64) -> VsiReply {
+        VsiReply {
+            variable: variable.into(),
+            found: true,
+            value,
+            age,
+            ..VsiReply::default()
+        }
+    }
+
+    fn asked(r: &mut VsiReader) {
+        r.round = Some(Round {
+            asked: Instant::now(),
+            fresh: [false; 2],
+        });
+    }
+
+    #[test]
+    fn a_round_completes_with_both_replies_and_times_out_without() {
+        let mut r = VsiReader::new(&Settings::default());
+        assert_eq!(
+            r.finish(1.0),
+            Err("no VSI_REPLY from vsi for HEADING yet".into())
+        );
+        asked(&mut r);
+        assert!(r.waiting());
+        assert!(!r.on_reply(&reply("HEADING", 0.5, 0.01)));
+        assert!(!r.on_reply(&reply("YAW_RATE", 0.1, 0.01)), "not asked for");
+        assert!(r.on_reply(&reply("DEPTH", 1.2, 0.01)));
+        let got = r.finish(1.0).expect("fresh");
+        assert_eq!((got.heading, got.depth), (0.5, 1.2));
+        assert!(!r.asking());
+
+        // A late reply outside a round is kept but completes nothing.
+        assert!(!r.on_reply(&reply("DEPTH", 1.3, 0.01)));
+        asked(&mut r);
+        std::thread::sleep(Duration::from_millis(30));
+        assert!(!r.waiting(), "the default reply timeout is 20 ms");
+        // What there is still serves while it is young.
+        assert_eq!(r.finish(1.0).expect("young enough").depth, 1.3);
+    }
+
+    #[test]
+    fn old_or_missing_data_says_why() {
+        let mut r = VsiReader::new(&Settings::default());
+        asked(&mut r);
+        r.on_reply(&reply("HEADING", 0.5, 0.9));
+        r.on_reply(&reply("DEPTH", 1.2, 0.0));
+        assert_eq!(
+            r.finish(1.0),
+            Err("HEADING is 0.90 s old (limit 0.5 s)".into())
+        );
+        r.failed("cannot ask vsi for HEADING: closed".into());
+        assert_eq!(
+            r.finish(1.0),
+            Err("cannot ask vsi for HEADING: closed".into())
+        );
+        let mut r = VsiReader::new(&Settings::default());
+        asked(&mut r);
+        r.on_reply(&VsiReply {
+            found: false,
+            ..reply("HEADING", f64::NAN, 0.0)
+        });
+        r.on_reply(&reply("DEPTH", 1.2, 0.0));
+        assert_eq!(r.finish(1.0), Err("vsi has no HEADING yet".into()));
+    }
+}

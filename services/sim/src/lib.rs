@@ -71,9 +71,24 @@ impl App for Sim {
         if let Some(cmd) = mail.get(&THRUSTER_CMD) {
             self.last_command = Some((ctx.now(), Thrust::from_cmd(cmd)));
         } else if let Some(reply) = mail.get(&VSI_REPLY) {
+            // Point-to-point mail passes any source filter: check it.
+            if mail.source() != self.s.resume_from {
+                return Ok(());
+            }
             if let Some(v) = self.resume.on_reply(ctx, reply, &self.s) {
                 self.vehicle = v;
             }
+        }
+        Ok(())
+    }
+
+    async fn on_event(
+        &mut self,
+        _ctx: &mut Context,
+        event: Box<dyn std::any::Any + Send>,
+    ) -> Result<(), AppError> {
+        if event.is::<resume::Unreachable>() {
+            self.resume.unreachable(&self.s);
         }
         Ok(())
     }

@@ -3,12 +3,14 @@
 //! the VSI (`resume_from`), whose blackboard keeps the latest of whatever
 //! is sent to it, and a starting sim asks it for SIM_TRUTH with a
 //! VSI_QUERY. A found checkpoint is where the vehicle is; "not found" (a
-//! first start) or no answer within `resume_wait_ms` (no VSI) means the
+//! first start), the hub's delivery error (no VSI connected yet, as at a
+//! launch's first start) or no answer within `resume_wait_ms` means the
 //! mission start. A state machine across ticks and mail, not a wait inside
 //! `start`: the reply comes through the app's one inbox, which opens only
 //! once `start` has returned.
 
 use oberon_app::{AppError, Context};
+use oberon_client::CommsEvent;
 use oberon_protocol::codec;
 use oberon_protocol::payloads::{SimTruth, VsiQuery, VsiReply, SIM_TRUTH, VSI_QUERY};
 use tokio::time::{Duration, Instant};
@@ -44,8 +46,11 @@ impl Resume {
                 let q = VsiQuery {
                     variable: SIM_TRUTH.name().to_owned(),
                 };
-                ctx.send_to(&s.resume_from, &VSI_QUERY, &q).await?;
                 let wait = Duration::from_secs_f64(s.resume_wait_ms / 1000.0);
+                // Listen before sending, so the error cannot come first.
+                let events = ctx.comms().events();
+                let seq = ctx.send_to(&s.resume_from, &VSI_QUERY, &q).await?;
+                tokio::spawn(watch_delivery(events, ctx.events(), seq, wait));
                 *self = Resume::Asked {
                     deadline: Instant::now() + wait,
                 };
@@ -62,6 +67,17 @@ impl Resume {
             Resume::Asked { .. } => {}
         }
         Ok(false)
+    }
+
+    /// The hub could not deliver the query: nobody keeps a checkpoint.
+    pub fn unreachable(&mut self, s: &Settings) {
+        if matches!(self, Resume::Asked { .. }) {
+            tracing::info!(
+                "no {} connected: starting at the mission start",
+                s.resume_from
+            );
+            *self = Resume::Running;
+        }
     }
 
     /// The answer to the query: the vehicle to run, when it carries one.
@@ -116,5 +132,30 @@ impl Resume {
         if let Err(e) = ctx.send_to(&s.resume_from, &SIM_TRUTH, truth).await {
             ctx.warn(format!("checkpoint to {} not sent: {e}", s.resume_from));
         }
+    }
+}
+
+/// What the delivery watcher sends into the app's loop.
+#[derive(Debug)]
+pub(crate) struct Unreachable;
+
+/// Waits up to `wait` for the hub's delivery error for message `seq`.
+async fn watch_delivery(
+    mut events: tokio::sync::broadcast::Receiver<CommsEvent>,
+    app: oberon_app::EventSender,
+    seq: u64,
+    wait: Duration,
+) {
+    let failed = async {
+        loop {
+            match events.recv().await {
+                Ok(CommsEvent::DeliveryError { seq: s, .. }) if s == seq => return true,
+                Ok(_) | Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => {}
+                Err(tokio::sync::broadcast::error::RecvError::Closed) => return false,
+            }
+        }
+    };
+    if let Ok(true) = tokio::time::timeout(wait, failed).await {
+        let _ = app.send(Box::new(Unreachable)).await;
     }
 }

@@ -7,7 +7,8 @@
 //!
 //! It stores every message whose name matches one of its `variables` globs
 //! (HEADING, YAW_RATE and DEPTH by default) and every message sent to it
-//! point to point. It must not interpret values beyond picking the
+//! point to point (the sim's SIM_TRUTH checkpoint, which a restarted sim
+//! asks back, among them). It must not interpret values beyond picking the
 //! principal scalar for the reply.
 
 mod board;
