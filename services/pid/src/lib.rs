@@ -84,7 +84,7 @@ impl App for Controller {
     async fn on_mail(&mut self, ctx: &mut Context, mail: &Mail) -> Result<(), AppError> {
         if let Some(reply) = mail.get(&VSI_REPLY) {
             // Point-to-point mail passes any source filter: check it.
-            if mail.source() == self.s.vsi && self.vsi.on_reply(reply) {
+            if mail.source() == self.s.vsi && self.vsi.on_reply(reply, ctx.now()) {
                 self.control(ctx).await?;
             }
         } else if let Some(sp) = mail.get(&PID_SETPOINT) {
@@ -110,8 +110,8 @@ impl App for Controller {
 impl Controller {
     /// One control step on the round's reading; ends the round.
     async fn control(&mut self, ctx: &mut Context) -> Result<(), AppError> {
-        let reading = self.vsi.finish(ctx.clock().scale());
         let now = ctx.now();
+        let reading = self.vsi.finish(now);
         let dt = now - self.last_step;
         self.last_step = now;
         let before = self.pilot.helm.index;

@@ -34,7 +34,8 @@ pub(crate) struct VsiReader {
     vsi: String,
     stale_after: f64,
     timeout: Duration,
-    latest: [Option<(VsiReply, Instant)>; 2],
+    /// Each reply with the mission time it came.
+    latest: [Option<(VsiReply, f64)>; 2],
     round: Option<Round>,
     failure: Option<String>,
 }
@@ -86,12 +87,13 @@ impl VsiReader {
         self.failure = Some(why);
     }
 
-    /// Stores a reply; true when it completes the round.
-    pub fn on_reply(&mut self, reply: &VsiReply) -> bool {
+    /// Stores a reply that came at mission time `now`; true when it
+    /// completes the round.
+    pub fn on_reply(&mut self, reply: &VsiReply, now: f64) -> bool {
         let Some(i) = VARS.iter().position(|v| *v == reply.variable) else {
             return false;
         };
-        self.latest[i] = Some((reply.clone(), Instant::now()));
+        self.latest[i] = Some((reply.clone(), now));
         match &mut self.round {
             Some(r) => {
                 r.fresh[i] = true;
@@ -101,9 +103,9 @@ impl VsiReader {
         }
     }
 
-    /// Ends the round: fresh heading and depth, or why there are none.
-    /// `scale` is mission seconds per wall second (ages are mission time).
-    pub fn finish(&mut self, scale: f64) -> Reading {
+    /// Ends the round at mission time `now`: fresh heading and depth, or
+    /// why there are none.
+    pub fn finish(&mut self, now: f64) -> Reading {
         let fresh = self.round.take().map(|r| r.fresh).unwrap_or_default();
         if let Some(why) = self.failure.take() {
             return Err(why);
@@ -116,7 +118,7 @@ impl VsiReader {
             if !reply.found {
                 return Err(format!("{} has no {v} yet", self.vsi));
             }
-            let since_reply = at.elapsed().as_secs_f64() * scale;
+            let since_reply = now - at;
             let age = reply.age + since_reply;
             if age > self.stale_after {
                 return Err(if fresh[i] {
@@ -165,49 +167,68 @@ mod tests {
     fn a_round_completes_with_both_replies_and_times_out_without() {
         let mut r = VsiReader::new(&Settings::default());
         assert_eq!(
-            r.finish(1.0),
+            r.finish(0.0),
             Err("no VSI_REPLY from vsi for HEADING yet".into())
         );
         asked(&mut r);
         assert!(r.waiting());
-        assert!(!r.on_reply(&reply("HEADING", 0.5, 0.01)));
-        assert!(!r.on_reply(&reply("YAW_RATE", 0.1, 0.01)), "not asked for");
-        assert!(r.on_reply(&reply("DEPTH", 1.2, 0.01)));
-        let got = r.finish(1.0).expect("fresh");
+        assert!(!r.on_reply(&reply("HEADING", 0.5, 0.01), 0.0));
+        assert!(
+            !r.on_reply(&reply("YAW_RATE", 0.1, 0.01), 0.0),
+            "not asked for"
+        );
+        assert!(r.on_reply(&reply("DEPTH", 1.2, 0.01), 0.0));
+        let got = r.finish(0.0).expect("fresh");
         assert_eq!((got.heading, got.depth), (0.5, 1.2));
         assert!(!r.asking());
 
         // A late reply outside a round is kept but completes nothing.
-        assert!(!r.on_reply(&reply("DEPTH", 1.3, 0.01)));
+        assert!(!r.on_reply(&reply("DEPTH", 1.3, 0.01), 0.0));
         asked(&mut r);
         std::thread::sleep(Duration::from_millis(30));
         assert!(!r.waiting(), "the default reply timeout is 20 ms");
         // What there is still serves while it is young.
-        assert_eq!(r.finish(1.0).expect("young enough").depth, 1.3);
+        assert_eq!(r.finish(0.0).expect("young enough").depth, 1.3);
+    }
+
+    #[test]
+    fn a_reply_ages_in_mission_time_until_the_next() {
+        let mut r = VsiReader::new(&Settings::default());
+        asked(&mut r);
+        r.on_reply(&reply("HEADING", 0.5, 0.1), 10.0);
+        r.on_reply(&reply("DEPTH", 1.2, 0.1), 10.0);
+        assert!(r.finish(10.3).is_ok(), "0.4 s old");
+        assert_eq!(
+            r.finish(10.6),
+            Err("no VSI_REPLY from vsi for HEADING for 0.60 s (limit 0.5 s)".into())
+        );
     }
 
     #[test]
     fn old_or_missing_data_says_why() {
         let mut r = VsiReader::new(&Settings::default());
         asked(&mut r);
-        r.on_reply(&reply("HEADING", 0.5, 0.9));
-        r.on_reply(&reply("DEPTH", 1.2, 0.0));
+        r.on_reply(&reply("HEADING", 0.5, 0.9), 0.0);
+        r.on_reply(&reply("DEPTH", 1.2, 0.0), 0.0);
         assert_eq!(
-            r.finish(1.0),
+            r.finish(0.0),
             Err("HEADING is 0.90 s old (limit 0.5 s)".into())
         );
         r.failed("cannot ask vsi for HEADING: closed".into());
         assert_eq!(
-            r.finish(1.0),
+            r.finish(0.0),
             Err("cannot ask vsi for HEADING: closed".into())
         );
         let mut r = VsiReader::new(&Settings::default());
         asked(&mut r);
-        r.on_reply(&VsiReply {
-            found: false,
-            ..reply("HEADING", f64::NAN, 0.0)
-        });
-        r.on_reply(&reply("DEPTH", 1.2, 0.0));
-        assert_eq!(r.finish(1.0), Err("vsi has no HEADING yet".into()));
+        r.on_reply(
+            &VsiReply {
+                found: false,
+                ..reply("HEADING", f64::NAN, 0.0)
+            },
+            0.0,
+        );
+        r.on_reply(&reply("DEPTH", 1.2, 0.0), 0.0);
+        assert_eq!(r.finish(0.0), Err("vsi has no HEADING yet".into()));
     }
 }
