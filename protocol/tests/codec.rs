@@ -213,6 +213,14 @@ fn every_registered_message_round_trips_through_json() {
         ),
         ("YAW_RATE", json(YawRate::default())),
         ("HEADING", json(Heading::default())),
+        (
+            "ODOMETRY",
+            json(Odometry {
+                v: 0.5,
+                w: -0.1,
+                stamp: 1_700_000_000_000_000_000,
+            }),
+        ),
         ("DEPTH", json(Depth::default())),
         (
             "SONAR_PING",

@@ -103,6 +103,7 @@ payload_types! {
     SimWorld => "SimWorld",
     YawRate => "YawRate",
     Heading => "Heading",
+    Odometry => "Odometry",
     Depth => "Depth",
     SonarPing => "SonarPing",
     PrincipalReturn => "PrincipalReturn",
@@ -151,6 +152,8 @@ catalogue! {
         "The gyro's rate of turn, bias and noise included.";
     HEADING: Heading, from ["sampler"], "30 Hz",
         "Heading integrated from the gyro, with a standard deviation that grows with time.";
+    ODOMETRY: Odometry, from ["sim"], "10 Hz",
+        "What the odometer (a DVL) measures: forward speed and rate of turn, noise included, with their time.";
     DEPTH: Depth, from ["sampler"], "10 Hz",
         "Depth from the pressure sensor.";
     SONAR_PING: SonarPing, from ["sonar"], "per ping",

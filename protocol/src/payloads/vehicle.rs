@@ -78,6 +78,23 @@ pub struct Heading {
     pub sigma: f64,
 }
 
+/// What the vehicle's odometer (a DVL, or wheel encoders) measures: speed
+/// and rate of turn, noise included, and when it measured them.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Odometry {
+    /// Forward speed over the ground.
+    #[schemars(extend("unit" = "m/s"))]
+    pub v: f64,
+    /// Rate of turn, anticlockwise positive.
+    #[schemars(extend("unit" = "rad/s"))]
+    pub w: f64,
+    /// When they were measured, since the UNIX epoch; 0 when the source
+    /// does not know, and then the header stamp stands for it.
+    #[schemars(extend("unit" = "ns"))]
+    pub stamp: u64,
+}
+
 /// Depth from the pressure sensor and its standard deviation.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]

@@ -1,8 +1,9 @@
-//! Leave-one-out tuning of the default odometry noise and bridge gap on the MRCLAM
-//! dataset 6 robots (the table in docs/mapping.md): for each held-out robot the grid point
-//! is chosen on the other four and then scored on the held-out one.
+//! Leave-one-out tuning of the defaults on the MRCLAM dataset 6 robots (the table in
+//! docs/mapping.md): the odometry noise, the AMF's range-bias prior and the GPF's bridge
+//! range and gap; for each held-out robot the grid point is chosen on the other four and
+//! then scored on the held-out one.
 //!
-//!     cargo run --release -p oberon-gpf --example mrclam_tune -- tests/data/mrclam6 1.0
+//!     cargo run -p oberon-gpf --example mrclam_tune -- tests/data/mrclam6 1.0
 //!
 //! Heading: ground truth + N(0, sigma) (the second argument, degrees); range/bearing
 //! sigmas 0.15 m / 0.05 rad. Choice rule on the four: every run maps >= 14 landmarks
@@ -14,6 +15,7 @@ use std::path::Path;
 use oberon_gpf::defaults::config_for;
 use oberon_gpf::motion::OdometryNoise;
 use oberon_gpf::mrclam::{self, ImportOptions};
+use oberon_gpf::offline::OfflineConfig;
 use oberon_gpf::offline::{run_offline, Event};
 
 #[derive(Clone, Copy)]
@@ -35,26 +37,50 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-fn score(runs: &[Vec<Event>], noise: OdometryNoise, gap: f64) -> Vec<Score> {
-    runs.iter()
-        .map(|ev| {
-            let mut cfg = config_for(ev);
-            cfg.odometry = Some(noise);
-            cfg.gpf.pairing.max_bridge_gap = gap;
-            let m = run_offline(ev, &cfg).expect("run").metrics.expect("truth");
-            let ok = m.gpf.landmarks >= 14
-                && m.amf.landmarks >= 14
-                && m.gpf.max_aligned.unwrap_or(9.0) <= 0.5
-                && m.amf.max_aligned.unwrap_or(9.0) <= 0.5;
-            Score {
-                g: m.gpf.rmse_aligned.unwrap_or(9.0),
-                a: m.amf.rmse_aligned.unwrap_or(9.0),
-                gn: m.gpf.nees_mean.unwrap_or(99.0),
-                an: m.amf.nees_mean.unwrap_or(99.0),
-                ok,
-            }
-        })
-        .collect()
+/// One grid point: odometry noise, range-bias prior, bridge range and gap.
+#[derive(Clone, Copy)]
+struct Point {
+    noise: OdometryNoise,
+    bias: f64,
+    bridge_range: f64,
+    gap: f64,
+}
+
+impl Point {
+    fn apply(&self, cfg: &mut OfflineConfig) {
+        cfg.odometry = Some(self.noise);
+        cfg.amf.range_bias_sigma = Some(self.bias);
+        cfg.gpf.pairing.max_bridge_range = Some(self.bridge_range);
+        cfg.gpf.pairing.max_bridge_gap = self.gap;
+    }
+}
+
+fn score_one(ev: &[Event], p: &Point) -> Score {
+    let mut cfg = config_for(ev);
+    p.apply(&mut cfg);
+    let m = run_offline(ev, &cfg).expect("run").metrics.expect("truth");
+    let ok = m.gpf.landmarks >= 14
+        && m.amf.landmarks >= 14
+        && m.gpf.max_aligned.unwrap_or(9.0) <= 0.5
+        && m.amf.max_aligned.unwrap_or(9.0) <= 0.5;
+    Score {
+        g: m.gpf.rmse_aligned.unwrap_or(9.0),
+        a: m.amf.rmse_aligned.unwrap_or(9.0),
+        gn: m.gpf.nees_mean.unwrap_or(99.0),
+        an: m.amf.nees_mean.unwrap_or(99.0),
+        ok,
+    }
+}
+
+/// The five robots, two at a time (the machine has two cores).
+fn score(runs: &[Vec<Event>], p: Point) -> Vec<Score> {
+    std::thread::scope(|s| {
+        let hs: Vec<_> = runs
+            .iter()
+            .map(|ev| s.spawn(move || score_one(ev, &p)))
+            .collect();
+        hs.into_iter().map(|h| h.join().expect("thread")).collect()
+    })
 }
 
 fn objective(s: &[&Score]) -> f64 {
@@ -88,42 +114,52 @@ fn main() {
         })
         .collect();
     let mut grid = Vec::new();
-    for k_d in [1e-4, 1e-3, 1e-2] {
-        for k_xy_turn in [0.0, 1e-3, 3e-3, 1e-2] {
-            for gap in [10.0, 20.0, 40.0] {
-                let n = OdometryNoise {
-                    k_d,
-                    k_lat: k_d / 10.0,
-                    k_xy_turn,
-                    ..OdometryNoise::default()
-                };
-                grid.push((n, gap, score(&runs, n, gap)));
+    for k_d in [1e-3, 3e-3] {
+        for k_xy_turn in [0.0, 2e-3] {
+            for bias in [0.05, 0.1, 0.2] {
+                for bridge_range in [3.0, 3.5, 4.0] {
+                    for gap in [40.0, 60.0] {
+                        let p = Point {
+                            noise: OdometryNoise {
+                                k_d,
+                                k_lat: k_d,
+                                k_xy_turn,
+                                ..OdometryNoise::default()
+                            },
+                            bias,
+                            bridge_range,
+                            gap,
+                        };
+                        grid.push((p, score(&runs, p)));
+                    }
+                }
             }
         }
     }
-    println!("| held out | k_d | k_xy_turn | gap [s] | objective on the four | GPF RMSE | AMF RMSE | GPF NEES | AMF NEES |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| held out | k_d = k_lat | k_xy_turn | range bias sigma [m] | bridge range [m] | gap [s] | objective on the four | GPF RMSE | AMF RMSE | GPF NEES | AMF NEES |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for out in 0..5 {
-        let best = grid
+        let (o, p, s) = grid
             .iter()
-            .map(|(n, gap, s)| {
+            .map(|(p, s)| {
                 let four: Vec<&Score> = s
                     .iter()
                     .enumerate()
                     .filter(|(k, _)| *k != out)
                     .map(|x| x.1)
                     .collect();
-                (objective(&four), n, gap, s[out])
+                (objective(&four), p, s[out])
             })
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .expect("grid");
-        let (o, n, gap, s) = best;
         println!(
-            "| Robot{} | {:.0e} | {:.0e} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            "| Robot{} | {:.0e} | {:.0e} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
             out + 1,
-            n.k_d,
-            n.k_xy_turn,
-            gap,
+            p.noise.k_d,
+            p.noise.k_xy_turn,
+            p.bias,
+            p.bridge_range,
+            p.gap,
             o,
             s.g,
             s.a,
@@ -131,13 +167,13 @@ fn main() {
             s.an
         );
     }
-    let all = grid
+    let (o, p) = grid
         .iter()
-        .map(|(n, gap, s)| (objective(&s.iter().collect::<Vec<_>>()), n, gap))
+        .map(|(p, s)| (objective(&s.iter().collect::<Vec<_>>()), p))
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .expect("grid");
     println!(
-        "all five: k_d {:.0e} k_xy_turn {:.0e} gap {} objective {:.3}",
-        all.1.k_d, all.1.k_xy_turn, all.2, all.0
+        "all five: k_d {:.0e} k_xy_turn {:.0e} bias {} bridge range {} gap {} objective {:.3}",
+        p.noise.k_d, p.noise.k_xy_turn, p.bias, p.bridge_range, p.gap, o
     );
 }

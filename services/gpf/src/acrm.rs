@@ -180,6 +180,12 @@ pub struct PairingRule {
     /// Longest time between the two observations of a bridge [s].
     #[serde(default = "default_bridge_gap")]
     pub max_bridge_gap: f64,
+    /// Longest range of either observation of a bridge [m]: a far observation's
+    /// range and bearing errors dominate the bridge's (the GPF's clusters are linked
+    /// by a few bridges, so one bad one shifts a whole cluster).
+    /// `None`: no limit.
+    #[serde(default)]
+    pub max_bridge_range: Option<f64>,
 }
 
 fn yes() -> bool {
@@ -198,6 +204,7 @@ impl Default for PairingRule {
             policy: PairingPolicy::Disjoint,
             bridge: true,
             max_bridge_gap: default_bridge_gap(),
+            max_bridge_range: None,
         }
     }
 }
@@ -338,6 +345,9 @@ impl AcrmPairer {
     /// admits it, else it becomes the candidate for the next bridge.
     fn leftover(&mut self, l: Pending, out: &mut Vec<AcrmObservation>) -> Result<(), GpfError> {
         let Some(b) = l.odo else { return Ok(()) };
+        if self.rule.max_bridge_range.is_some_and(|r| l.obs.range > r) {
+            return Ok(());
+        }
         if let Some((c, a)) = self.candidate.and_then(|c| Some((c, c.odo?))) {
             let ok = self.rule.bridge
                 && c.id != l.id
@@ -354,5 +364,51 @@ impl AcrmPairer {
         }
         self.candidate = Some(l);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn obs(t: f64, range: f64) -> VlmObservation {
+        VlmObservation {
+            t,
+            range,
+            bearing: 0.2,
+            sigma_range: 0.1,
+            sigma_bearing: 0.02,
+            heading: 0.0,
+            sigma_heading: 0.01,
+            heading_stamp: t,
+            label: None,
+        }
+    }
+
+    /// Four single sightings with a move between each: the bridges formed, as (i, j).
+    fn bridges(max_bridge_range: Option<f64>) -> Vec<(LandmarkId, LandmarkId)> {
+        let mut p = AcrmPairer::new(PairingRule {
+            max_bridge_range,
+            ..PairingRule::default()
+        });
+        let odo = OdoMark {
+            p: Vector2::zeros(),
+            C: Matrix2::identity() * 1e-4,
+        };
+        let mut out = Vec::new();
+        for (k, (id, range)) in [(1, 2.0), (2, 5.0), (3, 2.0), (4, 2.0)].iter().enumerate() {
+            let t = 2.0 * k as f64;
+            p.note_motion(t - 1.0);
+            p.push_with_odometry(*id, obs(t, *range), Some(odo), &mut out)
+                .expect("push");
+        }
+        out.iter().map(|z| (z.i, z.j)).collect()
+    }
+
+    #[test]
+    fn a_far_observation_never_ends_a_bridge() {
+        assert_eq!(bridges(None), [(1, 2)]);
+        // landmark 2 at 5 m is skipped: landmark 1 bridges to landmark 3 instead
+        assert_eq!(bridges(Some(3.0)), [(1, 3)]);
     }
 }

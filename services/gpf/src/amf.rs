@@ -10,6 +10,10 @@
 //! - `Pose`: `x_v = [x, y, psi]` driven by odometry `(v, w)` (the model of 2.6), again
 //!   with process noise only while moving.
 //!
+//! Observation model options: a constant range bias per landmark estimated with it
+//! (`AmfConfig::range_bias_sigma`: each landmark is `[x, y, b]`, range `|p - x_v| + b`),
+//! and Huber weights on admitted observations (`AmfConfig::huber_k`).
+//!
 //! The update keeps `P` symmetric positive semi-definite: it is computed in **Joseph
 //! form** `(I - W H) P (I - W H)^T + W R W^T`, evaluated as two rank-2 corrections in
 //! O(n^2) by using the sparsity of H, and then **symmetrised**.
@@ -60,6 +64,17 @@ pub struct AmfConfig {
     /// [`Amf::predict_odometry`] uses it instead of the random walks above.
     #[serde(default)]
     pub odometry: Option<OdometryNoise>,
+    /// Huber threshold on the innovation's Mahalanobis length: an admitted observation
+    /// with `sqrt(NIS) > k` has its noise inflated by `sqrt(NIS) / k` (one step of the
+    /// Huber M-estimator), so a heavy-tailed error pulls the map less. `None`: plain EKF.
+    #[serde(default)]
+    pub huber_k: Option<f64>,
+    /// Prior sigma of a constant range bias per landmark [m], estimated with it (each
+    /// landmark's state is then `[x, y, b]` and its range `|p - x_v| + b`): a sensor
+    /// whose range error is biased per landmark (the camera ranging tubes of different
+    /// sizes) otherwise makes the map over-confident. `None`: no bias state.
+    #[serde(default)]
+    pub range_bias_sigma: Option<f64>,
 }
 
 impl Default for AmfConfig {
@@ -74,6 +89,8 @@ impl Default for AmfConfig {
             q_xy: 0.01,
             q_psi: 0.001,
             odometry: None,
+            huber_k: None,
+            range_bias_sigma: None,
         }
     }
 }
@@ -106,6 +123,8 @@ pub struct Amf {
     ids: Vec<LandmarkId>,
     slot: HashMap<LandmarkId, usize>,
     gate: f64,
+    /// States per landmark: 2 (`[x, y]`) or 3 (`[x, y, b]`, with a range bias).
+    lb: usize,
 }
 
 /// Linearised observation of one landmark: prediction, Jacobian blocks and noise.
@@ -114,8 +133,9 @@ struct Linearised {
     z_hat: Vector2<f64>,
     /// columns of H on the vehicle state (2 x nv, nv <= 3: stored as 2x3)
     H_v: nalgebra::Matrix2x3<f64>,
-    /// columns of H on the landmark
-    H_l: Matrix2<f64>,
+    /// columns of H on the landmark (the third, on its range bias, is used only with
+    /// a bias state)
+    H_l: nalgebra::Matrix2x3<f64>,
     R: Matrix2<f64>,
     off: usize,
 }
@@ -144,6 +164,19 @@ impl Amf {
         if let Some(o) = &cfg.odometry {
             o.validate()?;
         }
+        if cfg.huber_k.is_some_and(|k| !(k.is_finite() && k > 0.0)) {
+            return Err(GpfError::Config(
+                "AMF huber_k must be finite and > 0".into(),
+            ));
+        }
+        if cfg
+            .range_bias_sigma
+            .is_some_and(|b| !(b.is_finite() && b > 0.0))
+        {
+            return Err(GpfError::Config(
+                "AMF range_bias_sigma must be finite and > 0".into(),
+            ));
+        }
         let nv = match cfg.model {
             VehicleModel::Position => 2,
             VehicleModel::Pose => 3,
@@ -166,6 +199,7 @@ impl Amf {
             ids: Vec::new(),
             slot: HashMap::new(),
             gate,
+            lb: if cfg.range_bias_sigma.is_some() { 3 } else { 2 },
         })
     }
 
@@ -215,7 +249,7 @@ impl Amf {
 
     /// Position and covariance of landmark `id`.
     pub fn landmark(&self, id: LandmarkId) -> Option<(Vector2<f64>, Matrix2<f64>)> {
-        let off = self.nv + 2 * *self.slot.get(&id)?;
+        let off = self.nv + self.lb * *self.slot.get(&id)?;
         Some((
             Vector2::new(self.x[off], self.x[off + 1]),
             self.P.fixed_view::<2, 2>(off, off).into_owned(),
@@ -381,7 +415,7 @@ impl Amf {
     /// eq. 2.30 and its Jacobian about the current estimate.
     #[allow(non_snake_case)]
     fn linearise(&self, id: LandmarkId, obs: &VlmObservation) -> Option<Linearised> {
-        let off = self.nv + 2 * *self.slot.get(&id)?;
+        let off = self.nv + self.lb * *self.slot.get(&id)?;
         let (psi, var_psi) = self.heading_for(obs);
         let dx = self.x[off] - self.x[0];
         let dy = self.x[off + 1] - self.x[1];
@@ -390,7 +424,8 @@ impl Amf {
             return None;
         }
         let r = q.sqrt();
-        let z_hat = Vector2::new(r, wrap_angle(dy.atan2(dx) - psi));
+        let bias = if self.lb == 3 { self.x[off + 2] } else { 0.0 };
+        let z_hat = Vector2::new(r + bias, wrap_angle(dy.atan2(dx) - psi));
         let mut H_v = nalgebra::Matrix2x3::zeros();
         H_v[(0, 0)] = -dx / r;
         H_v[(0, 1)] = -dy / r;
@@ -399,7 +434,7 @@ impl Amf {
         if self.nv == 3 {
             H_v[(1, 2)] = -1.0;
         }
-        let H_l = Matrix2::new(dx / r, dy / r, -dy / q, dx / q);
+        let H_l = nalgebra::Matrix2x3::new(dx / r, dy / r, 1.0, -dy / q, dx / q, 0.0);
         let R = Matrix2::new(
             obs.sigma_range.powi(2),
             0.0,
@@ -428,7 +463,7 @@ impl Amf {
                 out[(r, 1)] += pv * hc[1];
             }
         }
-        for c in 0..2 {
+        for c in 0..self.lb {
             let hc = lin.H_l.column(c);
             for r in 0..n {
                 let pv = m[(r, lin.off + c)];
@@ -452,7 +487,7 @@ impl Amf {
         for r in 0..self.nv {
             HPHt += lin.H_v.column(r) * pht.row(r);
         }
-        for r in 0..2 {
+        for r in 0..self.lb {
             HPHt += lin.H_l.column(r) * pht.row(lin.off + r);
         }
         let S = crate::linalg::sym2(&(HPHt + lin.R));
@@ -505,6 +540,18 @@ impl Amf {
         if nis.is_nan() || nis > self.gate {
             return Ok(AmfOutcome::Rejected { nis });
         }
+        let mut lin = lin;
+        let chol = match self.cfg.huber_k {
+            Some(k) if nis > k * k => {
+                // Huber weight k / sqrt(NIS) on the observation: R / weight, S follows
+                let f = nis.sqrt() / k;
+                let s2 = crate::linalg::sym2(&(S + lin.R * (f - 1.0)));
+                lin.R *= f;
+                s2.cholesky()
+                    .ok_or_else(|| GpfError::Numerical("innovation covariance not pd".into()))?
+            }
+            _ => chol,
+        };
         let pht = self.p_ht(&self.P, &lin); // n x 2
                                             // W = P H^T S^-1 (gain of 2.13)
         let Wt = chol.solve(&pht.transpose()); // 2 x n
@@ -529,7 +576,9 @@ impl Amf {
 
     /// Adds landmark `id` initialised from `obs`, with its full cross-covariances:
     /// `p = x_v + r [cos theta, sin theta]`, `P_ll = G_v P_vv G_v^T + G_z R G_z^T`,
-    /// `P_l* = G_v P_v*`.
+    /// `P_l* = G_v P_v*`. With a range bias state `b` (prior `N(0, sigma_b^2)`,
+    /// independent of the rest): `p = x_v + (r - b) u`, so `P_ll` gains
+    /// `sigma_b^2 u u^T` and `P_pb = -sigma_b^2 u`.
     #[allow(non_snake_case)]
     pub fn add_landmark(&mut self, id: LandmarkId, obs: &VlmObservation) -> Result<(), GpfError> {
         obs.validate()?;
@@ -544,6 +593,7 @@ impl Amf {
         let r = obs.range;
         let nv = self.nv;
         let n = self.x.len();
+        let lb = self.lb;
         let mut Gv = DMatrix::zeros(2, nv);
         Gv[(0, 0)] = 1.0;
         Gv[(1, 1)] = 1.0;
@@ -562,18 +612,30 @@ impl Amf {
         let cross = &Gv * pv; // 2 x n
         let pvv = self.P.view((0, 0), (nv, nv)).into_owned();
         let pll = &Gv * pvv * Gv.transpose();
-        let pll = Matrix2::new(pll[(0, 0)], pll[(0, 1)], pll[(1, 0)], pll[(1, 1)])
+        let mut pll = Matrix2::new(pll[(0, 0)], pll[(0, 1)], pll[(1, 0)], pll[(1, 1)])
             + Gz * R * Gz.transpose();
-        let mut x = DVector::zeros(n + 2);
+        let u = Vector2::new(c, s);
+        let var_b = self.cfg.range_bias_sigma.map_or(0.0, |b| b * b);
+        if lb == 3 {
+            pll += u * u.transpose() * var_b;
+        }
+        let mut x = DVector::zeros(n + lb);
         x.rows_mut(0, n).copy_from(&self.x);
         x[n] = self.x[0] + r * c;
         x[n + 1] = self.x[1] + r * s;
-        let mut P = DMatrix::zeros(n + 2, n + 2);
+        let mut P = DMatrix::zeros(n + lb, n + lb);
         P.view_mut((0, 0), (n, n)).copy_from(&self.P);
         P.view_mut((n, 0), (2, n)).copy_from(&cross);
         P.view_mut((0, n), (n, 2)).copy_from(&cross.transpose());
         P.view_mut((n, n), (2, 2))
             .copy_from(&crate::linalg::sym2(&pll));
+        if lb == 3 {
+            P[(n + 2, n + 2)] = var_b;
+            for k in 0..2 {
+                P[(n + k, n + 2)] = -var_b * u[k];
+                P[(n + 2, n + k)] = -var_b * u[k];
+            }
+        }
         self.x = x;
         self.P = P;
         self.slot.insert(id, self.ids.len());

@@ -12,10 +12,24 @@
 
 use crate::amf::VehicleModel;
 use crate::motion::OdometryNoise;
+use crate::sensor_noise::RangeNoise;
 use crate::vocabulary::{Event, OfflineConfig};
 
 /// The longest bridge [s] with odometry (leave-one-out choice, docs/mapping.md).
-pub const BRIDGE_GAP: f64 = 40.0;
+pub const BRIDGE_GAP: f64 = 60.0;
+
+/// The longest range of a bridge's observations [m] (leave-one-out choice).
+pub const BRIDGE_RANGE: f64 = 3.0;
+
+/// The AMF's prior sigma of each landmark's range bias [m] (leave-one-out choice).
+pub const RANGE_BIAS_SIGMA: f64 = 0.2;
+
+/// The range sigma's model: the stated sigma at 3 m, proportional to the range above
+/// 1 m (measured on the dev set, [`crate::sensor_noise`]).
+pub const RANGE_NOISE: RangeNoise = RangeNoise {
+    at_range: 3.0,
+    min_range: 1.0,
+};
 
 /// What the input carries.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -61,6 +75,9 @@ pub fn config_with(kinds: InputKinds, noise: OdometryNoise) -> OfflineConfig {
         cfg.odometry = Some(noise);
         cfg.amf.gate_probability = 0.999;
         cfg.gpf.pairing.max_bridge_gap = BRIDGE_GAP;
+        cfg.gpf.pairing.max_bridge_range = Some(BRIDGE_RANGE);
+        cfg.amf.range_bias_sigma = Some(RANGE_BIAS_SIGMA);
+        cfg.range_noise = Some(RANGE_NOISE);
     }
     if kinds.truth {
         cfg.initial_from_truth = true;

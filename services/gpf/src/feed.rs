@@ -5,6 +5,10 @@
 //!
 //! - LANDMARK_OBS: one VLM observation, with the heading it carries;
 //! - HEADING: the gyro's integrated heading (the AMF's psi in the pose model);
+//! - ODOMETRY: the odometer's speed and rate of turn, timed by its own `stamp`, used
+//!   exactly as the JSONL `odometry` event offline (held until the next one); once
+//!   one has arrived, the odometry says when the vehicle moves and THRUSTER_CMD no
+//!   longer does;
 //! - THRUSTER_CMD: the vehicle counts as moving while the surge demand
 //!   `(port + starboard) / 2` exceeds [`FeedConfig::moving_threshold`] in magnitude and
 //!   for [`FeedConfig::settle`] seconds after (move-then-stop, 6.3.2; the differential
@@ -29,8 +33,8 @@
 
 use nalgebra::Vector2;
 use oberon_protocol::payloads::{
-    Heading, LandmarkObs, LandmarkObsV1, SimTruth, SimWorld, ThrusterCmd, HEADING, LANDMARK_OBS,
-    SIM_TRUTH, SIM_WORLD, THRUSTER_CMD,
+    Heading, LandmarkObs, LandmarkObsV1, Odometry, SimTruth, SimWorld, ThrusterCmd, HEADING,
+    LANDMARK_OBS, ODOMETRY, SIM_TRUTH, SIM_WORLD, THRUSTER_CMD,
 };
 use oberon_protocol::{codec, HeaderRef, Payload, Topic};
 
@@ -38,7 +42,7 @@ use crate::absolute::VehicleFix;
 use crate::error::GpfError;
 use crate::mapper::{History, Mapper, Step};
 use crate::observation::VlmObservation;
-use crate::vocabulary::{OfflineConfig, OfflineResult};
+use crate::vocabulary::{Event, OfflineConfig, OfflineResult};
 
 /// How bus messages drive the mapper.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,9 +65,15 @@ pub struct FeedConfig {
 impl Default for FeedConfig {
     /// The live process's defaults. With no odometry the AMF's position random walk
     /// while moving must cover the unknown displacement: 0.25 m^2/s (about 0.5 m/s).
+    /// With ODOMETRY on the bus: the odometry error model of the offline defaults, and
+    /// "held still" below 2 cm/s and 0.6 deg/s, above an odometer's noise at rest.
+    /// Neither changes anything until an ODOMETRY arrives.
     fn default() -> Self {
         let mut mapper = OfflineConfig::default();
         mapper.amf.q_xy = 0.25;
+        mapper.odometry = Some(crate::motion::OdometryNoise::default());
+        mapper.still_v = 0.02;
+        mapper.still_w = 0.01;
         Self {
             mapper,
             moving_threshold: 0.05,
@@ -97,6 +107,8 @@ pub struct Feed {
     moving: bool,
     last_active: f64,
     last_amf_map: f64,
+    /// An ODOMETRY has arrived: motion comes from it, not from THRUSTER_CMD.
+    odometry: bool,
     /// LANDMARK_OBS messages seen.
     pub observations: u64,
     /// Messages (or their consequences) skipped as invalid.
@@ -135,6 +147,7 @@ impl Feed {
             moving: false,
             last_active: f64::NEG_INFINITY,
             last_amf_map: f64::NEG_INFINITY,
+            odometry: false,
             observations: 0,
             rejected: 0,
         })
@@ -205,6 +218,7 @@ impl Feed {
             "LANDMARK_OBS" => decode(&LANDMARK_OBS, h, payload).map(|o| self.landmark(t, &o, out)),
             "HEADING" => decode(&HEADING, h, payload).map(|v| self.heading(t, &v, out)),
             "THRUSTER_CMD" => decode(&THRUSTER_CMD, h, payload).map(|c| self.thrust(t, &c, out)),
+            "ODOMETRY" => decode(&ODOMETRY, h, payload).map(|o| self.odometry(t, &o, out)),
             "SIM_TRUTH" if self.cfg.truth => {
                 decode(&SIM_TRUTH, h, payload).map(|v: SimTruth| self.truth_pose(t, &v))
             }
@@ -282,8 +296,36 @@ impl Feed {
         }
     }
 
-    /// A THRUSTER_CMD at mission time `t`.
+    /// An ODOMETRY received at mission time `t_recv`, timed by its own `stamp` (never
+    /// later than `t_recv`), as a JSONL `odometry` event. The first one ends any move
+    /// begun by THRUSTER_CMD: from then on the odometry alone says when the vehicle moves.
+    pub fn odometry(&mut self, t_recv: f64, o: &Odometry, out: &mut Vec<Output>) {
+        let t = if o.stamp > 0 {
+            self.time(o.stamp).min(t_recv)
+        } else {
+            t_recv
+        };
+        if !self.odometry {
+            self.odometry = true;
+            if self.moving {
+                self.moving = false;
+                match self.mapper.set_moving(t, false) {
+                    Ok(step) => Self::push_step(step, out),
+                    Err(e) => return self.skip("an ODOMETRY", &e),
+                }
+            }
+        }
+        match self.mapper.push(&Event::Odometry { t, v: o.v, w: o.w }) {
+            Ok(step) => Self::push_step(step, out),
+            Err(e) => self.skip("an ODOMETRY", &e),
+        }
+    }
+
+    /// A THRUSTER_CMD at mission time `t` (ignored once ODOMETRY arrives).
     pub fn thrust(&mut self, t: f64, c: &ThrusterCmd, out: &mut Vec<Output>) {
+        if self.odometry {
+            return;
+        }
         let active = (0.5 * (c.port + c.starboard)).abs() > self.cfg.moving_threshold;
         if !active {
             return self.settle(t, out);

@@ -66,6 +66,15 @@ impl Gpf {
                 "pairing.max_bridge_gap must be >= 0".into(),
             ));
         }
+        if cfg
+            .pairing
+            .max_bridge_range
+            .is_some_and(|r| !(r > 0.0 && r.is_finite()))
+        {
+            return Err(GpfError::Config(
+                "pairing.max_bridge_range must be > 0".into(),
+            ));
+        }
         if !(cfg.rank_tol > 0.0 && cfg.rank_tol < 1.0) {
             return Err(GpfError::Config("rank_tol must be in (0, 1)".into()));
         }

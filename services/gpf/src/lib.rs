@@ -8,7 +8,8 @@
 //!   ([`scheduler`], [`gpf`]), and the absolute map / vehicle fix deduced from it
 //!   ([`absolute`], eq. 4.42);
 //! - the **AMF** (absolute map filter, EKF-SLAM, thesis ch. 2) in [`amf`], and the
-//!   odometry error model both filters share ([`motion`]);
+//!   odometry error model and the range-noise model both filters share ([`motion`],
+//!   [`sensor_noise`]);
 //! - a textbook EKF-SLAM written apart from the AMF, as the reference the figures are
 //!   ratios to ([`baseline`]);
 //! - online data association by NIS gating ([`association`]);
@@ -56,6 +57,7 @@ pub mod process;
 pub mod projection;
 pub mod rmf;
 pub mod scheduler;
+pub mod sensor_noise;
 pub mod vocabulary;
 
 pub use absolute::{AbsoluteLandmark, AbsoluteMap, Seed, Traversal, VehicleFix};

@@ -157,6 +157,9 @@ impl Mapper {
         record: bool,
     ) -> Result<Self, GpfError> {
         let mut amf_cfg = cfg.amf;
+        if let Some(m) = &cfg.range_noise {
+            m.validate()?;
+        }
         if let Some(o) = cfg.odometry {
             o.validate()?;
             amf_cfg.odometry = Some(o);
@@ -415,6 +418,7 @@ impl Mapper {
         let mut step = Step::default();
         self.out.stats.landmark_obs += 1;
         obs.validate()?;
+        let obs = self.cfg.range_noise.map_or(obs, |m| m.apply(&obs));
         let (t, label) = (obs.t, obs.label);
         // ---- AMF ----
         let a = self.assoc_amf.associate(

@@ -36,11 +36,11 @@ impl Default for OdometryNoise {
     /// The values chosen on the MRCLAM dev set (leave-one-out, see docs/mapping.md).
     fn default() -> Self {
         Self {
-            k_d: 1e-4,
-            k_lat: 1e-5,
+            k_d: 3e-3,
+            k_lat: 3e-3,
             k_turn: 1e-3,
             k_drift: 1e-3,
-            k_xy_turn: 1e-2,
+            k_xy_turn: 0.0,
         }
     }
 }

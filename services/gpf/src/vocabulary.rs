@@ -20,6 +20,7 @@ use crate::metrics::MapErrors;
 use crate::motion::OdometryNoise;
 use crate::observation::LandmarkId;
 use crate::projection::ConstrainedStateOut;
+use crate::sensor_noise::RangeNoise;
 
 /// One input event.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -160,6 +161,10 @@ pub struct OfflineConfig {
     /// Gate probability of the GPF's ACRM observations against its own map.
     #[serde(default = "default_acrm_gate")]
     pub gpf_gate_probability: f64,
+    /// The range sigma as both filters model it ([`crate::sensor_noise`]); `None`: as
+    /// the input states it.
+    #[serde(default)]
+    pub range_noise: Option<RangeNoise>,
 }
 
 fn default_max_landmarks() -> usize {
@@ -188,6 +193,7 @@ impl Default for OfflineConfig {
             odometry: None,
             gpf_gate_probability: default_acrm_gate(),
             max_landmarks: DEFAULT_MAX_LANDMARKS,
+            range_noise: None,
         }
     }
 }

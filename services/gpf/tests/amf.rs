@@ -220,3 +220,81 @@ fn association_matches_rejects_ambiguity_and_confirms_after_m() {
         Association::Labelled(7)
     );
 }
+
+/// Seen along a quarter circle with every range 0.2 m long, the plain AMF puts the
+/// landmark off its truth and is over-confident; with a range-bias state it estimates
+/// the bias and the landmark, and its error is within its covariance.
+#[test]
+fn a_range_bias_state_estimates_a_landmarks_range_bias() {
+    let truth = Vector2::new(0.0, 0.0);
+    let run = |bias_sigma: Option<f64>| {
+        let cfg = AmfConfig {
+            x0: [3.0, 0.0],
+            sigma0_xy: 0.01,
+            range_bias_sigma: bias_sigma,
+            ..AmfConfig::default()
+        };
+        let mut amf = Amf::new(cfg).expect("amf");
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let (nr, nb) = (
+            Normal::new(0.0, 0.05).expect("normal"),
+            Normal::new(0.0, 0.005).expect("normal"),
+        );
+        let mut at = Vector2::new(3.0, 0.0);
+        for k in 0..=60 {
+            let th = std::f64::consts::FRAC_PI_2 * k as f64 / 60.0;
+            let next = Vector2::new(3.0 * th.cos(), 3.0 * th.sin());
+            amf.predict_move(next - at, Matrix2::identity() * 1e-6)
+                .expect("move");
+            at = next;
+            let noise = (0.2 + nr.sample(&mut rng), nb.sample(&mut rng));
+            amf.observe(1, &observe(at, 0.0, truth, k as f64, noise))
+                .expect("observe");
+        }
+        let (p, c) = amf.landmark(1).expect("mapped");
+        let e = p - truth;
+        let nees = e.dot(&(c.try_inverse().expect("pd") * e));
+        let bias = amf.state()[amf.state().len() - 1];
+        (e.norm(), nees, bias)
+    };
+    let (e0, nees0, _) = run(None);
+    let (e1, nees1, b) = run(Some(0.3));
+    assert!(e0 > 0.1, "plain AMF error {e0:.3} m");
+    assert!(nees0 > 13.8, "plain AMF NEES {nees0:.1}");
+    assert!(e1 < 0.05, "with the bias state: error {e1:.3} m");
+    assert!(nees1 < 13.8, "with the bias state: NEES {nees1:.1}");
+    assert!((b - 0.2).abs() < 0.05, "estimated bias {b:.3} m");
+}
+
+/// An admitted observation far out in the innovation's tail pulls the Huber-weighted
+/// AMF less than the plain one.
+#[test]
+fn huber_weights_pull_less_on_a_tail_observation() {
+    let v = Vector2::new(0.0, 0.0);
+    let p = Vector2::new(6.0, 2.0);
+    let shift = |huber_k: Option<f64>| {
+        let mut amf = Amf::new(AmfConfig {
+            huber_k,
+            ..AmfConfig::default()
+        })
+        .expect("amf");
+        for k in 0..20 {
+            amf.observe(1, &observe(v, 0.0, p, k as f64, (0.0, 0.0)))
+                .expect("observe");
+        }
+        let before = amf.landmark(1).expect("mapped").0;
+        // 3 sigma long in range: inside the 99 % gate, outside Huber's k = 1.5
+        let tail = observe(v, 0.0, p, 21.0, (0.3, 0.0));
+        assert!(matches!(
+            amf.observe(1, &tail).expect("observe"),
+            AmfOutcome::Updated { .. }
+        ));
+        (amf.landmark(1).expect("mapped").0 - before).norm()
+    };
+    let (plain, huber) = (shift(None), shift(Some(1.5)));
+    assert!(
+        huber < 0.8 * plain,
+        "Huber {huber:.4} m vs plain {plain:.4} m"
+    );
+    assert!(huber > 0.0);
+}

@@ -4,7 +4,8 @@
 
 use oberon_gpf::{Feed, FeedConfig, SchedulePolicy};
 use oberon_protocol::payloads::{
-    Heading, LandmarkObs, SimTruth, ThrusterCmd, HEADING, LANDMARK_OBS, SIM_TRUTH, THRUSTER_CMD,
+    Heading, LandmarkObs, Odometry, SimTruth, ThrusterCmd, HEADING, LANDMARK_OBS, ODOMETRY,
+    SIM_TRUTH, THRUSTER_CMD,
 };
 use oberon_protocol::{codec, HeaderRef};
 
@@ -228,4 +229,74 @@ fn an_observation_is_timed_by_its_own_stamp() {
     feed.landmark(10.0, &o, &mut out);
     let (res, _) = feed.finish().expect("finish");
     assert_eq!(res.amf.track[0].t, 10.0);
+}
+
+/// ODOMETRY drives the motion model as the JSONL `odometry` event does: the rate holds
+/// from its own stamp (not the header's) until the next one, and once odometry has
+/// arrived THRUSTER_CMD no longer says when the vehicle moves.
+#[test]
+fn odometry_frames_drive_the_motion_model_from_their_own_stamps() {
+    let mut feed = Feed::new(config(1.0), None, false).expect("feed");
+    let mut out = Vec::new();
+    let s = |secs: f64| (secs * 1e9) as u64;
+    let mut frame = |feed: &mut Feed, name: &'static str, schema: u32, at: f64, b: Vec<u8>| {
+        assert!(
+            feed.frame(&header(name, schema, s(at)), &b, &mut out),
+            "{name}"
+        );
+    };
+    let heading = Heading {
+        heading: 0.0,
+        sigma: 0.01,
+    };
+    let hb = codec::encode_to_vec(&heading, "heading").expect("encodes");
+    frame(&mut feed, "HEADING", HEADING.schema(), 10.0, hb.clone());
+    // measured at 11 s, published at 11.2 s: 0.5 m/s along the heading from 11 s on
+    let go = Odometry {
+        v: 0.5,
+        w: 0.0,
+        stamp: s(11.0),
+    };
+    let gb = codec::encode_to_vec(&go, "odometry").expect("encodes");
+    frame(&mut feed, "ODOMETRY", ODOMETRY.schema(), 11.2, gb);
+    let stop = Odometry {
+        v: 0.0,
+        w: 0.0,
+        stamp: s(13.0),
+    };
+    let sb = codec::encode_to_vec(&stop, "odometry").expect("encodes");
+    frame(&mut feed, "ODOMETRY", ODOMETRY.schema(), 13.0, sb);
+    let (p, c) = feed.mapper().amf().vehicle();
+    assert!(
+        (p.x - 6.0).abs() < 1e-12 && (p.y - 3.0).abs() < 1e-12,
+        "{p}"
+    );
+    assert!(
+        c[(0, 0)] > config(1.0).mapper.amf.sigma0_xy.powi(2),
+        "noise grows with the move"
+    );
+    // held still by the odometry: thrusting changes nothing any more
+    let thrust = ThrusterCmd {
+        port: 0.8,
+        starboard: 0.8,
+        vertical: 0.0,
+    };
+    let tb = codec::encode_to_vec(&thrust, "thrust").expect("encodes");
+    for k in 0..10 {
+        frame(
+            &mut feed,
+            "THRUSTER_CMD",
+            THRUSTER_CMD.schema(),
+            13.0 + 0.1 * k as f64,
+            tb.clone(),
+        );
+    }
+    frame(&mut feed, "HEADING", HEADING.schema(), 20.0, hb);
+    let (p2, c2) = feed.mapper().amf().vehicle();
+    assert_eq!(
+        (p2, c2),
+        (p, c),
+        "THRUSTER_CMD ignored once ODOMETRY arrives"
+    );
+    assert_eq!(feed.rejected, 0);
 }

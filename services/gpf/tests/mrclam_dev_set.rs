@@ -11,10 +11,9 @@
 //! the per-run mean landmark NEES lies in [0.5, 6] for both filters, and the textbook
 //! baseline's median RMSE is within 10 % of the issue's figure (0.086 m at 1 degree).
 //!
-//! Not met, so asserted only as regression bounds: the issue asks for each filter's
-//! median aligned RMSE to be at most the baseline's. Measured (docs/mapping.md): the AMF is
-//! about 1.4x and the GPF about 2.4x the baseline's median; the bounds below (2x, 3.5x)
-//! catch a regression, not the goal.
+//! The RMSE goal (each filter's median aligned RMSE at most the baseline's): met by the
+//! AMF (about 0.9x the baseline's median, docs/mapping.md), asserted as that goal; not
+//! met by the GPF (about 1.2x), asserted only as a regression bound (1.5x), not the goal.
 
 use std::path::Path;
 
@@ -98,12 +97,12 @@ fn check(heading_deg: f64) {
     );
     let (g, a, b) = (med(&|r| r.gpf.0), med(&|r| r.amf.0), med(&|r| r.base));
     assert!(
-        g <= 3.5 * b,
-        "{heading_deg} deg: GPF median RMSE {g:.3} vs baseline {b:.3}"
+        g <= 1.5 * b,
+        "{heading_deg} deg: GPF median RMSE {g:.3} vs baseline {b:.3} (regression bound)"
     );
     assert!(
-        a <= 2.0 * b,
-        "{heading_deg} deg: AMF median RMSE {a:.3} vs baseline {b:.3}"
+        a <= b,
+        "{heading_deg} deg: AMF median RMSE {a:.3} vs baseline {b:.3} (the issue's goal)"
     );
     if heading_deg == 1.0 {
         assert!(

@@ -2,22 +2,25 @@
 //! truth. The default world is the thesis's pool trial (section 6.3.1): a
 //! 50 m x 20 m pool with six point targets in a ring and the vehicle starting
 //! at (5, 3). 2.5-D dynamics (surge, yaw, heave) are driven by THRUSTER_CMD;
-//! the sim publishes SIM_TRUTH (50 Hz) and SIM_WORLD (1 Hz).
+//! the sim publishes SIM_TRUTH (50 Hz), SIM_WORLD (1 Hz) and ODOMETRY (10 Hz,
+//! what the vehicle's odometer measures: noisy speed and rate of turn).
 //!
 //! It must not estimate, filter or control anything: sensors (sampler,
 //! sonar) and the controller (pid) are separate processes that see the world
 //! only through the messages they receive.
 
 mod dynamics;
+mod odometer;
 mod settings;
 
 pub use dynamics::{Thrust, Vehicle, VehicleParams};
+pub use odometer::Odometer;
 pub use settings::{Settings, SettingsError};
 
 use std::future::Future;
 
 use oberon_client::{Comms, ConnectError, Options, PublishError};
-use oberon_protocol::payloads::{SIM_TRUTH, SIM_WORLD, THRUSTER_CMD};
+use oberon_protocol::payloads::{ODOMETRY, SIM_TRUTH, SIM_WORLD, THRUSTER_CMD};
 use tokio::time::{Instant, MissedTickBehavior};
 
 /// How the sim process runs: where the hub is, how fast mission time runs,
@@ -52,6 +55,12 @@ pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(
     let mut vehicle = Vehicle::new(s.vehicle, s.start_state(), s.pool);
     let mut truth_tick = interval(1.0 / s.truth_rate, scale);
     let mut world_tick = interval(1.0 / s.world_rate, scale);
+    let [sigma_v, sigma_w] = s.odometry_noise;
+    let mut odometer = (s.odometry_rate > 0.0)
+        .then(|| Odometer::new(sigma_v, sigma_w, s.odometry_seed))
+        .flatten();
+    // without an odometer the tick never fires usefully: a long period
+    let mut odometry_tick = interval(1.0 / s.odometry_rate.max(1e-3), scale);
     // Mission time of the last command: without one for `command_timeout`
     // the thrusters stop, as a real vehicle's watchdog would.
     let mut last_command: Option<(Instant, Thrust)> = None;
@@ -86,6 +95,12 @@ pub async fn run(config: Config, shutdown: impl Future<Output = ()>) -> Result<(
             }
             _ = world_tick.tick() => {
                 comms.publish(&SIM_WORLD, &world).await?;
+            }
+            _ = odometry_tick.tick(), if odometer.is_some() => {
+                if let Some(o) = odometer.as_mut() {
+                    let m = o.measure(&vehicle.truth(), oberon_protocol::header::now_ns());
+                    comms.publish(&ODOMETRY, &m).await?;
+                }
             }
         }
     }

@@ -34,6 +34,13 @@ pub struct Settings {
     /// Without a THRUSTER_CMD for this long (mission seconds) the thrusters stop.
     #[serde(deserialize_with = "units::seconds")]
     pub command_timeout: f64,
+    /// ODOMETRY rate, Hz (mission time); 0: the vehicle has no odometer.
+    #[serde(deserialize_with = "units::hertz")]
+    pub odometry_rate: f64,
+    /// The odometer's white noise: [on the speed (m/s), on the rate of turn (rad/s)].
+    pub odometry_noise: [f64; 2],
+    /// Seed of the odometer's noise, for repeatable runs.
+    pub odometry_seed: u64,
     pub vehicle: VehicleParams,
 }
 
@@ -61,6 +68,10 @@ impl Default for Settings {
             truth_rate: 50.0,
             world_rate: 1.0,
             command_timeout: 1.0,
+            // A DVL of about 0.5 cm/s, and a rate of turn to 0.1 deg/s.
+            odometry_rate: 10.0,
+            odometry_noise: [0.005, 0.002],
+            odometry_seed: 1,
             vehicle: VehicleParams::default(),
         }
     }
@@ -122,6 +133,17 @@ impl Settings {
         rate("truth_rate", self.truth_rate)?;
         rate("world_rate", self.world_rate)?;
         positive("command_timeout", self.command_timeout)?;
+        if self.odometry_rate != 0.0 {
+            rate("odometry_rate", self.odometry_rate)?;
+        }
+        for (k, v) in self.odometry_noise.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(bad(
+                    format!("odometry_noise[{k}]"),
+                    format!("must be a standard deviation >= 0, not {v}"),
+                ));
+            }
+        }
         self.vehicle
             .check()
             .map_err(|(key, message)| bad(format!("vehicle.{key}"), message))
