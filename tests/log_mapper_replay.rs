@@ -6,7 +6,7 @@
 //! (a) `oberon map run --input LOG --json`, and
 //! (b) a fresh hub, a fresh `oberon gpf` with the same mission, and
 //!     `oberon play LOG --rate 0 --original-stamps` playing only the mapper's inputs
-//!     (LANDMARK_OBS, HEADING, THRUSTER_CMD); on SIGTERM the gpf takes in what the hub
+//!     (LANDMARK_OBS, HEADING, THRUSTER_CMD, ODOMETRY); on SIGTERM the gpf takes in what the hub
 //!     routed to it, projects once more and publishes its final MAP_RELATIVE and
 //!     MAP_ABSOLUTE (gpf and amf).
 //!
@@ -233,6 +233,8 @@ async fn the_mapper_offline_on_the_log_and_fed_by_the_replay_give_the_same_maps(
             "HEADING",
             "--only",
             "THRUSTER_CMD",
+            "--only",
+            "ODOMETRY",
         ])
         .env("RUST_LOG", "warn")
         .output()

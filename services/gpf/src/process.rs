@@ -1,6 +1,6 @@
 //! The `gpf` bus process: the only part of this crate that talks to the bus.
 //!
-//! It hands every LANDMARK_OBS, HEADING and THRUSTER_CMD to a [`Feed`] (what each
+//! It hands every LANDMARK_OBS, HEADING, ODOMETRY and THRUSTER_CMD to a [`Feed`] (what each
 //! message means to the mapper is there, shared with `oberon map run` over a log) and
 //! publishes what changed:
 //! - MAP_RELATIVE (unconstrained and constrained states) after every projection;
