@@ -1,13 +1,16 @@
 //! End to end: the vehicle suite flies. With mission time at 4x, the helm
 //! takes the vehicle to the first waypoints (checked against the sim's
-//! SIM_TRUTH, which only the sim knows) and holds depth within 0.2 m.
+//! SIM_TRUTH, which only the sim knows) and holds depth within 0.2 m; the sim's
+//! odometer publishes ODOMETRY at its mission rate, the true surge plus its noise.
 
 mod suite_support;
 
 use std::time::Duration;
 
 use oberon_client::{Comms, Options};
-use oberon_protocol::payloads::{PidMode, PidSetpoint, PID_SETPOINT, PID_STATUS, SIM_TRUTH};
+use oberon_protocol::payloads::{
+    PidMode, PidSetpoint, ODOMETRY, PID_SETPOINT, PID_STATUS, SIM_TRUTH,
+};
 use suite_support::{mission, Launch};
 
 /// The first two waypoints of missions/test-fast.toml, and its depth.
@@ -27,6 +30,8 @@ async fn the_vehicle_reaches_the_first_waypoints_and_holds_depth() {
         .expect("connect");
     let mut truths = comms.subscribe(&SIM_TRUTH).from("sim");
     let mut statuses = comms.subscribe(&PID_STATUS).from("pid");
+    let mut odometry = comms.subscribe(&ODOMETRY).from("sim");
+    odometry.ready().await;
     truths.ready().await;
     statuses.ready().await;
 
@@ -36,9 +41,25 @@ async fn the_vehicle_reaches_the_first_waypoints_and_holds_depth() {
     let mut first_stamp = None;
     let mut reached_at = Vec::new();
     let mut depth_errors = Vec::new();
+    // odometer speed minus the latest true surge, and the odometry stamps
+    let (mut last_surge, mut speed_errors, mut odo_stamps) = (None, Vec::new(), Vec::new());
     let flight = async {
-        while let Some(m) = truths.recv().await {
+        loop {
+            let m = tokio::select! {
+                m = truths.recv() => m,
+                Some(o) = odometry.recv() => {
+                    let o = o.expect("ODOMETRY decodes");
+                    assert!(o.value.stamp > 0 && o.value.stamp <= o.header.stamp);
+                    odo_stamps.push(o.value.stamp);
+                    if let Some(u) = last_surge {
+                        speed_errors.push(o.value.v - u);
+                    }
+                    continue;
+                }
+            };
+            let Some(m) = m else { break };
             let t = m.expect("SIM_TRUTH decodes");
+            last_surge = Some(t.value.surge);
             let stamp = t.header.stamp;
             let start = *first_stamp.get_or_insert(stamp);
             // Mission seconds since the first truth.
@@ -71,6 +92,17 @@ async fn the_vehicle_reaches_the_first_waypoints_and_holds_depth() {
         );
     }
     assert_eq!(reached_at.len(), 2, "{reached_at:?}");
+    // 10 Hz of mission time (missions/test-fast.toml keeps the sim's default)
+    let span = (odo_stamps[odo_stamps.len() - 1] - odo_stamps[0]) as f64 * 1e-9 * TIME_SCALE;
+    let rate = (odo_stamps.len() - 1) as f64 / span;
+    assert!((5.0..15.0).contains(&rate), "ODOMETRY at {rate:.1} Hz");
+    let n = speed_errors.len() as f64;
+    let mean = speed_errors.iter().sum::<f64>() / n;
+    let rms = (speed_errors.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
+    assert!(
+        mean.abs() < 0.01 && rms < 0.05,
+        "odometer - surge: mean {mean:.4}, rms {rms:.4} m/s"
+    );
     assert!(reached_at[0] < reached_at[1]);
     assert!(depth_errors.len() > 100, "{} samples", depth_errors.len());
     let worst = depth_errors.iter().cloned().fold(0.0, f64::max);

@@ -202,5 +202,21 @@ mod tests {
         let mut s = Settings::default();
         s.vehicle.mass = -1.0;
         assert_eq!(s.validate().expect_err("invalid").key, "vehicle.mass");
+        let s = Settings {
+            odometry_noise: [0.01, -1.0],
+            ..Settings::default()
+        };
+        assert_eq!(s.validate().expect_err("invalid").key, "odometry_noise[1]");
+        let s = Settings {
+            odometry_rate: 1e9,
+            ..Settings::default()
+        };
+        assert_eq!(s.validate().expect_err("invalid").key, "odometry_rate");
+        // 0: no odometer
+        let s = Settings {
+            odometry_rate: 0.0,
+            ..Settings::default()
+        };
+        s.validate().expect("no odometer is valid");
     }
 }

@@ -60,7 +60,8 @@ pub struct FilterArgs {
     /// Odometry error model K_D,K_LAT,K_TURN,K_DRIFT,K_XY_TURN (m^2/m, m^2/m,
     /// rad^2/rad, rad^2/m, m^2/rad) for the AMF's prediction and the GPF's dead
     /// reckoning (default: chosen from the input); `none`: the position model with the
-    /// time-based random walk (`--q-xy`) and no bridging, as before issue 15.
+    /// time-based random walk (`--q-xy`), no bridging, the stated range sigma and no
+    /// range-bias state, as before issue 15.
     #[arg(long, value_parser = parse_noise)]
     pub odometry_noise: Option<NoiseArg>,
     /// Longest time between the two observations of a GPF pairing bridged by odometry
@@ -184,6 +185,8 @@ impl FilterArgs {
                 cfg.odometry = None;
                 cfg.amf.odometry = None;
                 cfg.amf.model = oberon_gpf::VehicleModel::Position;
+                cfg.amf.range_bias_sigma = None;
+                cfg.range_noise = None;
             }
             None => {}
         }
