@@ -29,7 +29,10 @@ pub fn init_to_file(
         .append(true)
         .open(path)
         .map_err(|e| {
-            std::io::Error::new(e.kind(), format!("cannot open the log file {}: {e}", path.display()))
+            std::io::Error::new(
+                e.kind(),
+                format!("cannot open the log file {}: {e}", path.display()),
+            )
         })?;
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
     let _ = tracing_subscriber::fmt()

@@ -634,6 +634,16 @@ namespace oberon_messages {
         static LoggerStatus bincodeDeserialize(std::vector<uint8_t>);
     };
 
+    struct Odometry {
+        double v;
+        double w;
+        uint64_t stamp;
+
+        friend bool operator==(const Odometry&, const Odometry&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static Odometry bincodeDeserialize(std::vector<uint8_t>);
+    };
+
     struct PlaybackClock {
         uint64_t log_time;
         double rate;
@@ -2291,6 +2301,54 @@ oberon_messages::MapRelative serde::Deserializable<oberon_messages::MapRelative>
     obj.unconstrained = serde::Deserializable<decltype(obj.unconstrained)>::deserialize(deserializer);
     obj.constrained = serde::Deserializable<decltype(obj.constrained)>::deserialize(deserializer);
     obj.loops_used = serde::Deserializable<decltype(obj.loops_used)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const Odometry &lhs, const Odometry &rhs) {
+        if (!(lhs.v == rhs.v)) { return false; }
+        if (!(lhs.w == rhs.w)) { return false; }
+        if (!(lhs.stamp == rhs.stamp)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> Odometry::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<Odometry>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline Odometry Odometry::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<Odometry>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::Odometry>::serialize(const oberon_messages::Odometry &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.v)>::serialize(obj.v, serializer);
+    serde::Serializable<decltype(obj.w)>::serialize(obj.w, serializer);
+    serde::Serializable<decltype(obj.stamp)>::serialize(obj.stamp, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::Odometry serde::Deserializable<oberon_messages::Odometry>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::Odometry obj;
+    obj.v = serde::Deserializable<decltype(obj.v)>::deserialize(deserializer);
+    obj.w = serde::Deserializable<decltype(obj.w)>::deserialize(deserializer);
+    obj.stamp = serde::Deserializable<decltype(obj.stamp)>::deserialize(deserializer);
     deserializer.decrease_container_depth();
     return obj;
 }
@@ -4163,6 +4221,7 @@ template <> struct Schema<oberon_messages::SimTruth> { static constexpr uint32_t
 template <> struct Schema<oberon_messages::SimWorld> { static constexpr uint32_t id = 0x0a0a1470; static constexpr const char *name = "SimWorld"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::YawRate> { static constexpr uint32_t id = 0xa868964e; static constexpr const char *name = "YawRate"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::Heading> { static constexpr uint32_t id = 0x691ce9fb; static constexpr const char *name = "Heading"; static constexpr uint32_t version = 1; };
+template <> struct Schema<oberon_messages::Odometry> { static constexpr uint32_t id = 0x61d12b52; static constexpr const char *name = "Odometry"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::Depth> { static constexpr uint32_t id = 0x13b6e7ae; static constexpr const char *name = "Depth"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::SonarPing> { static constexpr uint32_t id = 0x2ea8fde4; static constexpr const char *name = "SonarPing"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::PrincipalReturn> { static constexpr uint32_t id = 0xb10a98f5; static constexpr const char *name = "PrincipalReturn"; static constexpr uint32_t version = 1; };
@@ -4193,6 +4252,7 @@ struct SIM_TRUTH { static constexpr const char *name = "SIM_TRUTH"; using type =
 struct SIM_WORLD { static constexpr const char *name = "SIM_WORLD"; using type = oberon_messages::SimWorld; };
 struct YAW_RATE { static constexpr const char *name = "YAW_RATE"; using type = oberon_messages::YawRate; };
 struct HEADING { static constexpr const char *name = "HEADING"; using type = oberon_messages::Heading; };
+struct ODOMETRY { static constexpr const char *name = "ODOMETRY"; using type = oberon_messages::Odometry; };
 struct DEPTH { static constexpr const char *name = "DEPTH"; using type = oberon_messages::Depth; };
 struct SONAR_PING { static constexpr const char *name = "SONAR_PING"; using type = oberon_messages::SonarPing; };
 struct PRINCIPAL_RETURN { static constexpr const char *name = "PRINCIPAL_RETURN"; using type = oberon_messages::PrincipalReturn; };

@@ -490,6 +490,23 @@ class MapRelative:
         return v
 
 
+@dataclass(frozen=True)
+class Odometry:
+    v: st.float64
+    w: st.float64
+    stamp: st.uint64
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, Odometry)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'Odometry':
+        v, buffer = bincode.deserialize(input, Odometry)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
 class Overflow:
     VARIANTS = []  # type: typing.Sequence[typing.Type[Overflow]]
 
@@ -1070,6 +1087,7 @@ PAYLOAD_TYPES = [
     ("SimWorld", 1, 0x0a0a1470, SimWorld),
     ("YawRate", 1, 0xa868964e, YawRate),
     ("Heading", 1, 0x691ce9fb, Heading),
+    ("Odometry", 1, 0x61d12b52, Odometry),
     ("Depth", 1, 0x13b6e7ae, Depth),
     ("SonarPing", 1, 0x2ea8fde4, SonarPing),
     ("PrincipalReturn", 1, 0xb10a98f5, PrincipalReturn),
@@ -1102,6 +1120,7 @@ MESSAGES = [
     ("SIM_WORLD", 0x0a0a1470),
     ("YAW_RATE", 0xa868964e),
     ("HEADING", 0x691ce9fb),
+    ("ODOMETRY", 0x61d12b52),
     ("DEPTH", 0x13b6e7ae),
     ("SONAR_PING", 0x2ea8fde4),
     ("PRINCIPAL_RETURN", 0xb10a98f5),

@@ -18,9 +18,7 @@ use serde_reflection::{
 use crate::catalogue::trace::trace;
 use crate::control::{Control, Hello, HelloReply, Overflow, RefuseReason, PROTOCOL_VERSION};
 use crate::header::Header;
-use crate::payloads::{
-    AlarmLevel, MapFilter, PidAxis, PidMode, PlaybackCommand, PAYLOAD_TYPES,
-};
+use crate::payloads::{AlarmLevel, MapFilter, PidAxis, PidMode, PlaybackCommand, PAYLOAD_TYPES};
 
 /// Why the layouts could not be traced (a payload type serde-reflection
 /// cannot follow: a bug of this build, never of input).

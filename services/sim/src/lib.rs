@@ -2,7 +2,8 @@
 //! truth. The default world is the thesis's pool trial (section 6.3.1): a
 //! 50 m x 20 m pool with six point targets in a ring and the vehicle starting
 //! at (5, 3). 2.5-D dynamics (surge, yaw, heave) are driven by THRUSTER_CMD;
-//! the sim publishes SIM_TRUTH (50 Hz) and SIM_WORLD (1 Hz). Its state
+//! the sim publishes SIM_TRUTH (50 Hz), SIM_WORLD (1 Hz) and ODOMETRY (10 Hz,
+//! what the vehicle's odometer measures: noisy speed and rate of turn). Its state
 //! survives a restart: it checkpoints SIM_TRUTH to the VSI point to point
 //! and, at start, asks for it back (see `resume`).
 //!
@@ -11,6 +12,7 @@
 //! only through the messages they receive.
 
 mod dynamics;
+mod odometer;
 mod resume;
 mod settings;
 
@@ -18,8 +20,11 @@ pub use dynamics::{Thrust, Vehicle, VehicleParams};
 pub use settings::{Settings, SettingsError};
 
 use oberon_app::{App, AppError, Context, Mail, Tick, TickId};
-use oberon_protocol::payloads::{SimWorld, SIM_TRUTH, SIM_WORLD, THRUSTER_CMD, VSI_REPLY};
+use oberon_protocol::payloads::{
+    SimWorld, ODOMETRY, SIM_TRUTH, SIM_WORLD, THRUSTER_CMD, VSI_REPLY,
+};
 
+use odometer::Odometer;
 use resume::Resume;
 
 /// The sim as an app: the vehicle stepped on the truth tick.
@@ -36,6 +41,8 @@ pub struct Sim {
     truth_tick: TickId,
     world_tick: TickId,
     checkpoint_tick: TickId,
+    /// The odometer and its tick, when `odometry_rate` > 0.
+    odometer: Option<(Odometer, TickId)>,
 }
 
 impl App for Sim {
@@ -63,6 +70,7 @@ impl App for Sim {
             truth_tick: ctx.every(1.0 / s.truth_rate),
             world_tick: ctx.every(1.0 / s.world_rate),
             checkpoint_tick: ctx.every(1.0 / s.checkpoint_rate),
+            odometer: odometer(&s, ctx),
             s,
         })
     }
@@ -109,6 +117,9 @@ impl App for Sim {
             ctx.publish(&SIM_TRUTH, &self.vehicle.truth()).await?;
         } else if tick.id == self.world_tick {
             ctx.publish(&SIM_WORLD, &self.world).await?;
+        } else if let Some((o, _)) = self.odometer.as_mut().filter(|(_, id)| *id == tick.id) {
+            let m = o.measure(&self.vehicle.truth(), oberon_protocol::header::now_ns());
+            ctx.publish(&ODOMETRY, &m).await?;
         } else if tick.id == self.checkpoint_tick {
             self.resume
                 .checkpoint(ctx, &self.s, &self.vehicle.truth())
@@ -116,4 +127,14 @@ impl App for Sim {
         }
         Ok(())
     }
+}
+
+/// The odometer of `[sim]`, ticking at its rate; none at rate 0.
+fn odometer(s: &Settings, ctx: &mut Context) -> Option<(Odometer, TickId)> {
+    if s.odometry_rate <= 0.0 {
+        return None;
+    }
+    let [sigma_v, sigma_w] = s.odometry_noise;
+    let o = Odometer::new(sigma_v, sigma_w, s.odometry_seed)?;
+    Some((o, ctx.every(1.0 / s.odometry_rate)))
 }

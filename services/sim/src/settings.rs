@@ -45,6 +45,13 @@ pub struct Settings {
     /// How long a starting sim waits for the checkpoint, wall milliseconds.
     #[serde(deserialize_with = "units::milliseconds")]
     pub resume_wait_ms: f64,
+    /// ODOMETRY rate, Hz (mission time); 0: the vehicle has no odometer.
+    #[serde(deserialize_with = "units::hertz")]
+    pub odometry_rate: f64,
+    /// The odometer's white noise: [on the speed (m/s), on the rate of turn (rad/s)].
+    pub odometry_noise: [f64; 2],
+    /// Seed of the odometer's noise, for repeatable runs.
+    pub odometry_seed: u64,
     pub vehicle: VehicleParams,
 }
 
@@ -75,6 +82,10 @@ impl Default for Settings {
             resume_from: "vsi".into(),
             checkpoint_rate: 10.0,
             resume_wait_ms: 500.0,
+            // A DVL of about 0.5 cm/s, and a rate of turn to 0.1 deg/s.
+            odometry_rate: 10.0,
+            odometry_noise: [0.005, 0.002],
+            odometry_seed: 1,
             vehicle: VehicleParams::default(),
         }
     }
@@ -146,6 +157,17 @@ impl Settings {
                 format!("{:?} is not a process name", self.resume_from),
             ));
         }
+        if self.odometry_rate != 0.0 {
+            rate("odometry_rate", self.odometry_rate)?;
+        }
+        for (k, v) in self.odometry_noise.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(bad(
+                    format!("odometry_noise[{k}]"),
+                    format!("must be a standard deviation >= 0, not {v}"),
+                ));
+            }
+        }
         self.vehicle
             .check()
             .map_err(|(key, message)| bad(format!("vehicle.{key}"), message))
@@ -204,5 +226,21 @@ mod tests {
         let mut s = Settings::default();
         s.vehicle.mass = -1.0;
         assert_eq!(s.validate().expect_err("invalid").key, "vehicle.mass");
+        let s = Settings {
+            odometry_noise: [0.01, -1.0],
+            ..Settings::default()
+        };
+        assert_eq!(s.validate().expect_err("invalid").key, "odometry_noise[1]");
+        let s = Settings {
+            odometry_rate: 1e9,
+            ..Settings::default()
+        };
+        assert_eq!(s.validate().expect_err("invalid").key, "odometry_rate");
+        // 0: no odometer
+        let s = Settings {
+            odometry_rate: 0.0,
+            ..Settings::default()
+        };
+        s.validate().expect("no odometer is valid");
     }
 }

@@ -11,5 +11,5 @@ pub struct PidArgs {
 }
 
 pub fn run(args: PidArgs) -> anyhow::Result<()> {
-    run_builtin::<oberon_pid::Controller>(&args.common, "pid", |m| m.pid.clone())
+    run_builtin::<oberon_pid::Controller>(&args.common, "pid", |m| Ok(m.pid.clone()))
 }

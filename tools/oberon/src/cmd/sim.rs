@@ -11,5 +11,5 @@ pub struct SimArgs {
 }
 
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
-    run_builtin::<oberon_sim::Sim>(&args.common, "sim", |m| m.sim.clone())
+    run_builtin::<oberon_sim::Sim>(&args.common, "sim", |m| Ok(m.sim.clone()))
 }

@@ -11,5 +11,5 @@ pub struct VsiArgs {
 }
 
 pub fn run(args: VsiArgs) -> anyhow::Result<()> {
-    run_builtin::<oberon_vsi::Vsi>(&args.common, "vsi", |m| m.vsi.clone())
+    run_builtin::<oberon_vsi::Vsi>(&args.common, "vsi", |m| Ok(m.vsi.clone()))
 }
