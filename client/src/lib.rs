@@ -63,6 +63,12 @@ pub enum CommsEvent {
     Dropped {
         count: u64,
     },
+    /// On reconnect: when our previous link closed (`at`, ns since the
+    /// epoch) the hub discarded this many frames for us untold.
+    Discarded {
+        count: u64,
+        at: u64,
+    },
     /// A message we sent could not be delivered.
     DeliveryError {
         seq: u64,
@@ -125,6 +131,14 @@ impl Inner {
         self.closed.store(true, Ordering::Release);
         lock(&self.subs).clear();
         self.subs_version.fetch_add(1, Ordering::AcqRel);
+    }
+
+    /// The first frames of every link: the ping timeout we ask of the hub.
+    fn link_requests(&self) {
+        if let Some(t) = self.opts.hub_ping_timeout {
+            let ms = t.as_millis().min(u128::from(u32::MAX)) as u32;
+            self.push_control(&Control::PingTimeout { ms });
+        }
     }
 
     /// Sends a Subscribe for every live subscription (after a reconnect).
@@ -200,6 +214,7 @@ impl Comms {
             }
             None => {
                 let stream = link::establish(&inner).await?;
+                inner.link_requests();
                 tokio::spawn(supervise(inner.clone(), stream));
             }
         }
@@ -477,6 +492,7 @@ async fn supervise(inner: Arc<Inner>, first: link::HubStream) {
             match link::establish(&inner).await {
                 Ok(s) => {
                     tracing::info!(process = %inner.opts.name, hub = %inner.opts.hub, "reconnected to hub");
+                    inner.link_requests();
                     inner.resubscribe();
                     stream = Some(s);
                     break;

@@ -216,6 +216,14 @@ fn handle_control(inner: &Inner, frame: &Frame) {
                 .events
                 .send(CommsEvent::DeliveryError { seq, dest, reason });
         }
+        Control::Discarded { count, at } => {
+            tracing::warn!(process = %inner.opts.name, count, "the hub discarded frames for us when our last link closed");
+            inner.dropped.fetch_add(count, Ordering::Relaxed);
+            let _ = inner.events.send(CommsEvent::Discarded { count, at });
+        }
+        Control::PingTimeout { ms } => {
+            tracing::debug!(process = %inner.opts.name, ms, "hub ping timeout granted");
+        }
         Control::Subscribe { .. } | Control::Unsubscribe { .. } | Control::StatusRequest => {
             tracing::warn!(process = %inner.opts.name, "unexpected control frame from hub: {control:?}");
         }

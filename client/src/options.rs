@@ -65,6 +65,10 @@ pub struct Options {
     pub max_frame: usize,
     /// With no frame from the hub for this long, the link is taken as dead.
     pub ping_timeout: Duration,
+    /// Asks the hub to wait this long for a frame from us before it takes
+    /// the link as dead (and discards our queue); the hub clamps it to its
+    /// bounds. None: the hub's own timeout.
+    pub hub_ping_timeout: Option<Duration>,
     pub handshake_timeout: Duration,
     /// Messages buffered per subscription before the reader waits.
     pub subscription_capacity: usize,
@@ -88,6 +92,7 @@ impl Options {
             outbox_bytes: 1024 * 1024,
             max_frame: DEFAULT_MAX_FRAME,
             ping_timeout: Duration::from_secs(5),
+            hub_ping_timeout: None,
             handshake_timeout: Duration::from_secs(5),
             subscription_capacity: 4096,
             backoff_min: Duration::from_millis(50),
@@ -130,6 +135,12 @@ impl Options {
 
     pub fn outbox_bytes(mut self, bytes: usize) -> Self {
         self.outbox_bytes = bytes;
+        self
+    }
+
+    /// Asks the hub for a longer (or shorter) ping timeout on every link.
+    pub fn hub_ping_timeout(mut self, timeout: Option<Duration>) -> Self {
+        self.hub_ping_timeout = timeout;
         self
     }
 

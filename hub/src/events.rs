@@ -3,6 +3,7 @@
 //! Everything that talks to the router imports this module, never the
 //! router itself, so no two files import each other.
 
+use std::sync::atomic::AtomicU64;
 use std::sync::Arc;
 
 use oberon_protocol::control::{Hello, RefuseReason};
@@ -19,6 +20,9 @@ pub(crate) enum Event {
         hello: Hello,
         address: String,
         queue: Arc<LinkQueue>,
+        /// The link's ping timeout in ms, which the router may change
+        /// when the client asks (`Control::PingTimeout`).
+        ping_timeout: Arc<AtomicU64>,
         reply: oneshot::Sender<Result<LinkId, (RefuseReason, String)>>,
     },
     Frames {

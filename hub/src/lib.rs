@@ -32,6 +32,10 @@ use oberon_protocol::DEFAULT_MAX_FRAME;
 use tokio::net::TcpListener;
 use tokio::sync::mpsc;
 
+/// The shortest ping timeout: the hub pings every second and a link
+/// needs a second chance to answer.
+pub const MIN_PING_TIMEOUT: Duration = Duration::from_secs(2);
+
 /// How the hub runs.
 #[derive(Debug, Clone)]
 pub struct HubConfig {
@@ -42,6 +46,9 @@ pub struct HubConfig {
     pub max_frame: usize,
     /// A link silent for this long is dead.
     pub ping_timeout: Duration,
+    /// The longest ping timeout a client may ask for (`Control::PingTimeout`);
+    /// requests are clamped to [`MIN_PING_TIMEOUT`, this].
+    pub max_ping_timeout: Duration,
     /// Upper bounds on the queue a client may ask for.
     pub max_queue_frames: u32,
     pub max_queue_bytes: u64,
@@ -68,6 +75,7 @@ impl Default for HubConfig {
             token: None,
             max_frame: DEFAULT_MAX_FRAME,
             ping_timeout: Duration::from_secs(5),
+            max_ping_timeout: Duration::from_secs(120),
             max_queue_frames: 1 << 22,
             max_queue_bytes: 1 << 30,
             queue_budget: 512 << 20,

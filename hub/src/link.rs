@@ -2,6 +2,7 @@
 //! the router and a writer that drains the link's queue. The handshake is
 //! read with a frame limit of a few KiB and bounded fields.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -88,10 +89,12 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         budget,
     ));
     let (reply_tx, reply_rx) = oneshot::channel();
+    let ping_timeout = Arc::new(AtomicU64::new(config.ping_timeout.as_millis() as u64));
     let join = Event::Join {
         hello,
         address: address.clone(),
         queue: queue.clone(),
+        ping_timeout: ping_timeout.clone(),
         reply: reply_tx,
     };
     if events.send(join).await.is_err() {
@@ -123,7 +126,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         Ok(()) => {
             queue.attach(write_half.clone());
             tokio::select! {
-                r = read_loop(link, reader, &config, &events) => r,
+                r = read_loop(link, reader, &ping_timeout, &events) => r,
                 r = write_loop(&queue, &write_half) => (r, false),
             }
         }
@@ -241,7 +244,7 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 async fn read_loop(
     link: LinkId,
     mut reader: FrameReader<OwnedReadHalf>,
-    config: &HubConfig,
+    ping_timeout: &AtomicU64,
     events: &mpsc::Sender<Event>,
 ) -> (String, bool) {
     loop {
@@ -263,7 +266,8 @@ async fn read_loop(
         if let Some(reason) = violation {
             return (reason, true);
         }
-        match reader.fill(config.ping_timeout).await {
+        let idle = Duration::from_millis(ping_timeout.load(Ordering::Relaxed));
+        match reader.fill(idle).await {
             Ok(()) => {}
             Err(ReadError::Closed) => return ("closed by peer".into(), false),
             Err(ReadError::Idle(t)) => {
@@ -278,9 +282,13 @@ async fn read_loop(
     }
 }
 
+/// Drains the queue to the socket, telling the queue how many frames are
+/// out, so that a close counts only those that never left.
 async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
     let mut batch = Batch::default();
     let mut out = BytesMut::with_capacity(COALESCE);
+    // Frames coalesced in `out`, not yet written.
+    let mut pending = 0u64;
     loop {
         if let Err(reason) = queue.take(&mut batch).await {
             return reason;
@@ -289,6 +297,7 @@ async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
             if let Err(e) = write_all_shared(write_half, &tail).await {
                 return format!("write failed: {e}");
             }
+            queue.sent(1);
         }
         if batch.dropped > 0 {
             // The gap comes before the frames that survived it.
@@ -299,14 +308,17 @@ async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
         }
         for frame in batch.frames.drain(..) {
             let result = if frame.len() >= DIRECT_WRITE {
-                match flush(write_half, &mut out).await {
-                    Ok(()) => write_all_shared(write_half, &frame).await,
+                match flush(write_half, &mut out, queue, &mut pending).await {
+                    Ok(()) => write_all_shared(write_half, &frame)
+                        .await
+                        .map(|()| queue.sent(1)),
                     Err(e) => Err(e),
                 }
             } else {
                 out.extend_from_slice(&frame);
+                pending += 1;
                 if out.len() >= COALESCE {
-                    flush(write_half, &mut out).await
+                    flush(write_half, &mut out, queue, &mut pending).await
                 } else {
                     Ok(())
                 }
@@ -315,17 +327,23 @@ async fn write_loop(queue: &LinkQueue, write_half: &OwnedWriteHalf) -> String {
                 return format!("write failed: {e}");
             }
         }
-        if let Err(e) = flush(write_half, &mut out).await {
+        if let Err(e) = flush(write_half, &mut out, queue, &mut pending).await {
             return format!("write failed: {e}");
         }
         queue.written();
     }
 }
 
-async fn flush(write_half: &OwnedWriteHalf, out: &mut BytesMut) -> std::io::Result<()> {
+async fn flush(
+    write_half: &OwnedWriteHalf,
+    out: &mut BytesMut,
+    queue: &LinkQueue,
+    pending: &mut u64,
+) -> std::io::Result<()> {
     if !out.is_empty() {
         write_all_shared(write_half, out).await?;
         out.clear();
+        queue.sent(std::mem::take(pending));
     }
     Ok(())
 }

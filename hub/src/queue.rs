@@ -10,6 +10,10 @@
 //!
 //! Every queue draws on one [`Budget`] shared by all receivers: a frame
 //! that the budget cannot hold is an overflow like a full queue's.
+//!
+//! Closing throws the queue away and counts what it held, frames the
+//! writer took but had not written included, so that a link's close never
+//! loses frames without a count.
 
 use std::collections::VecDeque;
 use std::io::IoSlice;
@@ -33,6 +37,13 @@ struct State {
     flush_pending: bool,
     /// Bytes the writer took and has not yet reported written.
     in_flight: usize,
+    /// Frames the writer took and has not yet put on the wire.
+    in_flight_frames: u64,
+    /// Frames thrown away undelivered when the queue closed: queued, or
+    /// taken by the writer but not yet written.
+    discarded: u64,
+    /// Overflow drops the receiver had not been told of when it closed.
+    unannounced: u64,
 }
 
 /// Bytes queued across all receivers, against one limit.
@@ -261,6 +272,8 @@ impl LinkQueue {
                     std::mem::swap(&mut state.frames, &mut batch.frames);
                     state.in_flight += std::mem::take(&mut state.bytes);
                     batch.partial = state.partial.take();
+                    state.in_flight_frames =
+                        (batch.frames.len() + usize::from(batch.partial.is_some())) as u64;
                     batch.dropped = std::mem::take(&mut state.dropped_unreported);
                     state.writing = true;
                     return Ok(());
@@ -278,18 +291,31 @@ impl LinkQueue {
         self.lock().socket = Some(socket);
     }
 
+    /// The writer put `frames` more of its batch on the wire.
+    pub fn sent(&self, frames: u64) {
+        let mut state = self.lock();
+        state.in_flight_frames = state.in_flight_frames.saturating_sub(frames);
+    }
+
     /// The writer put its batch on the wire.
     pub fn written(&self) {
         let mut state = self.lock();
         state.writing = false;
+        state.in_flight_frames = 0;
         self.budget.release(std::mem::take(&mut state.in_flight));
     }
 
-    /// Closes the queue; the writer drains what is queued, then ends.
+    /// Closes the queue and throws away what it holds; the first close
+    /// counts the frames so lost (see [`discarded`](Self::discarded)).
     pub fn close(&self, reason: &str) {
         let mut state = self.lock();
         if state.closed.is_none() {
             state.closed = Some(reason.to_owned());
+            state.discarded = state.frames.len() as u64
+                + state.in_flight_frames
+                + u64::from(state.partial.is_some());
+            state.unannounced = std::mem::take(&mut state.dropped_unreported);
+            state.in_flight_frames = 0;
         }
         state.socket = None;
         // The memory goes back now, not when the last handle drops.
@@ -303,6 +329,17 @@ impl LinkQueue {
 
     pub fn is_closed(&self) -> bool {
         self.lock().closed.is_some()
+    }
+
+    /// Frames lost when the queue closed: 0 while open.
+    pub fn discarded(&self) -> u64 {
+        self.lock().discarded
+    }
+
+    /// Overflow drops (counted in `dropped_total`) whose `Dropped` notice
+    /// never went out because the queue closed first.
+    pub fn unannounced(&self) -> u64 {
+        self.lock().unannounced
     }
 
     pub fn dropped_total(&self) -> u64 {
@@ -367,6 +404,39 @@ mod tests {
         a.close("gone");
         assert_eq!(budget.used(), 0);
         assert_eq!(b.push(Bytes::from(vec![3; 6])).dropped, 0);
+    }
+
+    #[test]
+    fn close_counts_queued_unwritten_and_unannounced_frames() {
+        let q = LinkQueue::new(4, 1 << 20, Overflow::DropOldest);
+        for i in 0..6u8 {
+            q.push(Bytes::from(vec![i]));
+        }
+        let mut batch = Batch::default();
+        futures_lite_block_on(q.take(&mut batch)).expect("open");
+        q.sent(1); // one of the four taken reached the socket
+        q.push(Bytes::from(vec![9]));
+        q.push(Bytes::from(vec![10]));
+        q.close("ping timeout");
+        // 3 taken but unwritten + 2 queued; the 2 overflow drops went
+        // out with the batch.
+        assert_eq!(q.discarded(), 5);
+        assert_eq!(q.unannounced(), 0);
+        q.close("again");
+        assert_eq!(q.discarded(), 5, "the first close counts");
+        assert!(q.is_empty());
+    }
+
+    #[test]
+    fn unannounced_overflow_drops_count_as_discarded() {
+        let q = LinkQueue::new(2, 1 << 20, Overflow::DropOldest);
+        for i in 0..5u8 {
+            q.push(Bytes::from(vec![i]));
+        }
+        q.close("gone");
+        assert_eq!(q.discarded(), 2);
+        assert_eq!(q.unannounced(), 3);
+        assert_eq!(q.dropped_total(), 3);
     }
 
     fn futures_lite_block_on<F: std::future::Future>(f: F) -> F::Output {

@@ -3,6 +3,7 @@
 //! routing state or waits on a receiver.
 
 use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -23,7 +24,7 @@ use crate::fasthash::FastMap;
 use crate::queue::LinkQueue;
 use crate::status::{Counters, RateWindow, StatusBudget};
 use crate::table::{Filter, LinkId, RoutingTable};
-use crate::{HubConfig, ReplayRule};
+use crate::{HubConfig, ReplayRule, MIN_PING_TIMEOUT};
 
 #[derive(Debug)]
 struct LinkState {
@@ -37,7 +38,25 @@ struct LinkState {
     window: RateWindow,
     /// Subscriptions refused for the per-process limit.
     refused_subscriptions: u64,
+    /// The link's ping timeout in ms, shared with its reader.
+    ping_timeout: Arc<AtomicU64>,
+    /// Drops of earlier links under this name (see `Lost`), so that the
+    /// status's count survives a reconnect.
+    earlier_drops: u64,
 }
+
+/// What a closed link under a name lost, kept until that name joins again.
+#[derive(Debug, Clone, Copy)]
+struct Lost {
+    /// Frames discarded at the close plus drops never announced.
+    unannounced: u64,
+    /// All the drops of that link, for the status.
+    drops: u64,
+    at: u64,
+}
+
+/// Names whose losses are kept for a reconnect, at most (oldest go first).
+const LOST_KEPT: usize = 1024;
 
 const INCIDENTS_KEPT: usize = 16;
 /// How often the hub pings every link and publishes HUB_STATUS.
@@ -60,6 +79,8 @@ pub(crate) struct Router {
     bridge: Option<mpsc::UnboundedSender<BridgeCommand>>,
     /// Processes on the zenoh side: name -> since.
     remote: FastMap<String, u64>,
+    /// Losses of closed links by process name, told on reconnect.
+    lost: FastMap<String, Lost>,
     config: Arc<HubConfig>,
 }
 
@@ -96,6 +117,7 @@ impl Router {
             touched: Vec::new(),
             bridge: None,
             remote: FastMap::default(),
+            lost: FastMap::default(),
             config,
         };
         if let Some(end) = bridge {
@@ -112,6 +134,8 @@ impl Router {
                     counters: Counters::default(),
                     window: RateWindow::starting(Instant::now()),
                     refused_subscriptions: 0,
+                    ping_timeout: Arc::new(AtomicU64::new(0)),
+                    earlier_drops: 0,
                 },
             );
             router.bridge = Some(end.commands);
@@ -193,7 +217,7 @@ impl Router {
         address: String,
         queue: Arc<LinkQueue>,
     ) -> Result<LinkId, (RefuseReason, String)> {
-        self.join(hello, address, queue)
+        self.join(hello, address, queue, Arc::new(AtomicU64::new(0)))
     }
 
     #[cfg(any(test, feature = "bench-harness"))]
@@ -207,9 +231,10 @@ impl Router {
                 hello,
                 address,
                 queue,
+                ping_timeout,
                 reply,
             } => {
-                let _ = reply.send(self.join(hello, address, queue));
+                let _ = reply.send(self.join(hello, address, queue, ping_timeout));
             }
             Event::Frames { link, frames } => {
                 for frame in frames {
@@ -238,6 +263,7 @@ impl Router {
         hello: Hello,
         address: String,
         queue: Arc<LinkQueue>,
+        ping_timeout: Arc<AtomicU64>,
     ) -> Result<LinkId, (RefuseReason, String)> {
         if let Some(existing) = self
             .by_name
@@ -263,6 +289,7 @@ impl Router {
             replay: hello.replay,
         };
         tracing::info!(process = %hello.name, %address, replay = hello.replay, "joined");
+        let lost = self.lost.remove(&hello.name);
         self.by_name.insert(hello.name.clone(), id);
         self.tell_bridge(BridgeCommand::Declare(hello.name.clone()));
         self.links.insert(
@@ -277,8 +304,18 @@ impl Router {
                 counters: Counters::default(),
                 window: RateWindow::starting(Instant::now()),
                 refused_subscriptions: 0,
+                ping_timeout,
+                earlier_drops: lost.map_or(0, |l| l.drops),
             },
         );
+        // First on the new link: what the last one lost untold.
+        if let Some(lost) = lost.filter(|l| l.unannounced > 0) {
+            let notice = Control::Discarded {
+                count: lost.unannounced,
+                at: lost.at,
+            };
+            self.push_control(id, &notice);
+        }
         self.publish(&HUB_PROCESS_JOINED, None, &joined);
         Ok(id)
     }
@@ -291,18 +328,50 @@ impl Router {
         self.tell_bridge(BridgeCommand::Undeclare(state.name.clone()));
         self.table.remove_link(link);
         state.queue.close(reason);
-        if incident {
+        let (discarded, unannounced) = (state.queue.discarded(), state.queue.unannounced());
+        let drops = state.earlier_drops + state.queue.dropped_total() + discarded;
+        let reason = if discarded + unannounced > 0 {
+            self.remember_lost(&state.name, discarded + unannounced, drops);
+            format!(
+                "{reason}; {discarded} queued frames discarded, {unannounced} drops unannounced"
+            )
+        } else {
+            reason.to_owned()
+        };
+        if incident || discarded + unannounced > 0 {
             tracing::warn!(process = %state.name, address = %state.address, "link closed: {reason}");
-            self.incident(&state.name, &state.address, reason);
+            self.incident(&state.name, &state.address, &reason);
         } else {
             tracing::info!(process = %state.name, address = %state.address, "left: {reason}");
         }
         let left = HubProcessLeft {
             name: state.name,
             address: state.address,
-            reason: reason.to_owned(),
+            reason,
         };
         self.publish(&HUB_PROCESS_LEFT, None, &left);
+    }
+
+    /// Keeps a closed link's losses for its name's next join.
+    fn remember_lost(&mut self, name: &str, unannounced: u64, drops: u64) {
+        if self.lost.len() >= LOST_KEPT && !self.lost.contains_key(name) {
+            let oldest = self
+                .lost
+                .iter()
+                .min_by_key(|(_, l)| l.at)
+                .map(|(n, _)| n.clone());
+            if let Some(oldest) = oldest {
+                self.lost.remove(&oldest);
+            }
+        }
+        let entry = self.lost.entry(name.to_owned()).or_insert(Lost {
+            unannounced: 0,
+            drops: 0,
+            at: 0,
+        });
+        entry.unannounced += unannounced;
+        entry.drops = drops;
+        entry.at = now_ns();
     }
 
     fn incident(&mut self, process: &str, address: &str, reason: &str) {
@@ -446,6 +515,17 @@ impl Router {
             }
             Control::Ping { nonce } => self.push_control(from, &Control::Pong { nonce }),
             Control::Pong { .. } => {}
+            Control::PingTimeout { ms } => {
+                let max = self.config.max_ping_timeout.max(self.config.ping_timeout);
+                let granted = Duration::from_millis(u64::from(ms)).clamp(MIN_PING_TIMEOUT, max);
+                let granted_ms = granted.as_millis().min(u128::from(u32::MAX)) as u32;
+                if let Some(link) = self.links.get(&from) {
+                    link.ping_timeout
+                        .store(u64::from(granted_ms), Ordering::Relaxed);
+                    tracing::info!(process = %link.name, "ping timeout {granted_ms} ms (asked {ms})");
+                }
+                self.push_control(from, &Control::PingTimeout { ms: granted_ms });
+            }
             other => {
                 let reason = format!("unexpected control frame from a client: {other:?}");
                 self.close_link(from, &reason, true);
@@ -560,7 +640,7 @@ impl Router {
                 bytes_out_per_s_10s: r10.bytes_out,
                 msgs_in: link.counters.msgs_in,
                 msgs_out: link.counters.msgs_out,
-                drops: link.queue.dropped_total(),
+                drops: link.earlier_drops + link.queue.dropped_total(),
                 queued_frames: link.queue.len() as u64,
                 subscriptions: Vec::new(),
             };

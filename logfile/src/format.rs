@@ -16,7 +16,9 @@
 //!   `{"type_name":..,"schema_id":..}`;
 //! - metadata `oberon.log` (writer version, hub, start time, process),
 //!   `oberon.mission` (the mission file's path and text) and, when closed
-//!   cleanly, `oberon.log.end` (counts, drops, sequence gaps);
+//!   cleanly, `oberon.log.end` (counts, drops, sequence gaps, gaps and
+//!   frames lost); one `oberon.gap` per time the logger lost its link
+//!   (`crate::gap`);
 //! - zstd-compressed chunks, message indexes, chunk indexes, statistics
 //!   and a summary; a chunk ends at the chunk size or at each flush.
 
@@ -32,6 +34,9 @@ pub const META_LOG: &str = "oberon.log";
 pub const META_MISSION: &str = "oberon.mission";
 /// Metadata record written when the file is closed cleanly.
 pub const META_END: &str = "oberon.log.end";
+/// Metadata record of a gap: the logger lost its link and frames with it
+/// (`crate::gap`).
+pub const META_GAP: &str = "oberon.gap";
 /// Source of the hub's own messages: never replayed (the live hub makes
 /// its own, and refuses anyone sending as `commhub`).
 pub const HUB_SOURCE: &str = "commhub";

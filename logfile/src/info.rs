@@ -7,7 +7,8 @@ use std::path::Path;
 use oberon_protocol::payloads::payload_codec;
 use serde::Serialize;
 
-use crate::format::{rfc3339, META_END};
+use crate::format::{rfc3339, META_END, META_GAP};
+use crate::gap::Gap;
 use crate::index::read_index;
 use crate::reader::LogReader;
 use crate::LogError;
@@ -45,6 +46,8 @@ pub struct LogInfo {
     /// Missing seq numbers per source.
     pub seq_gaps: BTreeMap<String, u64>,
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    /// Times the logger lost its link and frames with it (`oberon.gap`).
+    pub gaps: Vec<Gap>,
     /// Damage found while scanning.
     pub problems: Vec<String>,
 }
@@ -73,7 +76,7 @@ pub fn log_info(path: &Path, scan: bool) -> Result<LogInfo, LogError> {
                     rate_hz: 0.0,
                 });
             }
-            info.metadata = index.metadata.into_iter().collect();
+            take_metadata(&mut info, index.metadata);
             info
         }
         None => scan_info(path, size)?,
@@ -114,7 +117,24 @@ fn empty(path: &Path, size: u64, indexed: bool, clean: bool, start: u64, end: u6
         drops: None,
         seq_gaps: BTreeMap::new(),
         metadata: BTreeMap::new(),
+        gaps: Vec::new(),
         problems: Vec::new(),
+    }
+}
+
+/// Metadata by name, gap records apart (there may be many).
+fn take_metadata(info: &mut LogInfo, records: Vec<(String, BTreeMap<String, String>)>) {
+    for (name, pairs) in records {
+        if name != META_GAP {
+            info.metadata.insert(name, pairs);
+            continue;
+        }
+        match Gap::from_metadata(&pairs) {
+            Some(gap) => info.gaps.push(gap),
+            None => info
+                .problems
+                .push(format!("damaged {META_GAP} record: {pairs:?}")),
+        }
     }
 }
 
@@ -157,7 +177,7 @@ fn scan_info(path: &Path, size: u64) -> Result<LogInfo, LogError> {
     info.uncompressed_bytes = bytes;
     info.seq_gaps = gaps;
     info.problems = problems;
-    info.metadata = state.metadata.iter().cloned().collect();
+    take_metadata(&mut info, state.metadata.clone());
     for ((name, source, schema), count) in counts {
         info.channels.push(ChannelInfo {
             name,
@@ -170,6 +190,30 @@ fn scan_info(path: &Path, size: u64) -> Result<LogInfo, LogError> {
         });
     }
     Ok(info)
+}
+
+/// `lost:` and one line per gap: the frames the logger's disconnections cost.
+fn lost_text(gaps: &[Gap]) -> String {
+    let lost: u64 = gaps.iter().map(Gap::lost).sum();
+    let plural = if gaps.len() == 1 { "" } else { "s" };
+    let mut out = format!(
+        "lost:      {lost} frames in {} gap{plural} (logger disconnected)",
+        gaps.len()
+    );
+    for g in gaps {
+        let hub = g
+            .hub_discarded
+            .map_or_else(|| "unknown".to_owned(), |n| n.to_string());
+        out.push_str(&format!(
+            "\ngap:       {} for {:.3} s: {} frames lost ({hub} discarded by the hub, {} missing seq numbers): {}",
+            rfc3339(g.start),
+            g.duration_s(),
+            g.lost(),
+            g.seq_missing(),
+            g.reason
+        ));
+    }
+    out
 }
 
 /// The text `oberon log info` prints.
@@ -205,6 +249,9 @@ pub fn info_text(info: &LogInfo) -> String {
         None => {
             let _ = writeln!(out, "drops:     unknown (no end record)");
         }
+    }
+    if !info.gaps.is_empty() {
+        let _ = writeln!(out, "{}", lost_text(&info.gaps));
     }
     if !info.seq_gaps.is_empty() {
         let gaps: Vec<String> = info

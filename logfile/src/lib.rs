@@ -1,6 +1,7 @@
 //! oberon-logfile: the OberonSuite log format on disk (MCAP).
 //!
-//! It holds the format's constants and metadata ([`format`]), the writer,
+//! It holds the format's constants and metadata ([`format`]), the gap
+//! records of lost frames ([`gap`]), the writer,
 //! a reader that survives crashes and damage, the record checks that run
 //! before the mcap crate parses anything, the summary index, `info`,
 //! export, import and recovery, and include/exclude selections.
@@ -12,6 +13,7 @@
 pub mod export;
 pub mod filter;
 pub mod format;
+pub mod gap;
 pub mod import;
 pub mod index;
 pub mod info;
@@ -23,6 +25,7 @@ pub mod writer;
 use std::path::Path;
 
 pub use filter::Selection;
+pub use gap::{Gap, SourceGap};
 pub use reader::{LogReader, LogRecord, Problem};
 pub use writer::{LogWriter, WriteStats, WriterOptions};
 

@@ -18,7 +18,8 @@ use mcap::records::{MessageHeader, Metadata};
 use oberon_protocol::payloads::payload_codec;
 use oberon_protocol::Frame;
 
-use crate::format::{self, MESSAGE_ENCODING, PROFILE, SCHEMA_ENCODING};
+use crate::format::{self, MESSAGE_ENCODING, META_GAP, PROFILE, SCHEMA_ENCODING};
+use crate::gap::{Gap, PendingGap};
 use crate::LogError;
 
 /// How a log is written.
@@ -57,6 +58,9 @@ pub struct WriteStats {
     /// Missing header seq numbers per source (point-to-point messages to
     /// other processes also leave gaps: the logger never sees them).
     pub seq_gaps: BTreeMap<String, u64>,
+    /// Gap records written (the logger lost its link) and their frames lost.
+    pub gaps: u64,
+    pub lost: u64,
 }
 
 #[derive(Debug)]
@@ -116,6 +120,7 @@ pub struct LogWriter<W: Write + Seek> {
     stats: WriteStats,
     failed: bool,
     end: Arc<AtomicU64>,
+    gap: Option<PendingGap>,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for LogWriter<W> {
@@ -188,6 +193,7 @@ impl<W: Write + Seek> LogWriter<W> {
             stats: WriteStats::default(),
             failed: false,
             end,
+            gap: None,
         })
     }
 
@@ -292,6 +298,9 @@ impl<W: Write + Seek> LogWriter<W> {
             log_time,
             publish_time: header.stamp,
         };
+        if let Some(gap) = &mut self.gap {
+            gap.saw(header.source, header.seq);
+        }
         match self.last_seq.get_mut(header.source) {
             Some(last) => {
                 if header.seq > *last + 1 {
@@ -316,6 +325,50 @@ impl<W: Write + Seek> LogWriter<W> {
         Ok(())
     }
 
+    /// The link to the hub broke at `at` (ns): opens a gap from the last
+    /// frame logged, remembering where every source's seq stood. A gap
+    /// still open is written first.
+    pub fn begin_gap(&mut self, at: u64, reason: &str) -> Result<Option<Gap>, LogError> {
+        let written = self.settle_gap(true)?;
+        let start = self.stats.last_log_time.unwrap_or(at);
+        self.gap = Some(PendingGap::open(start, reason, &self.last_seq));
+        Ok(written)
+    }
+
+    /// Connected again at `at` (ns).
+    pub fn end_gap(&mut self, at: u64) {
+        if let Some(gap) = &mut self.gap {
+            gap.end(at);
+        }
+    }
+
+    /// The hub's count of frames it discarded for us, for the open gap.
+    /// False when no gap is open.
+    pub fn gap_hub_discarded(&mut self, count: u64) -> bool {
+        match &mut self.gap {
+            Some(gap) => {
+                *gap.gap.hub_discarded.get_or_insert(0) += count;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Writes the open gap's record if it has settled (or now, if `force`).
+    pub fn settle_gap(&mut self, force: bool) -> Result<Option<Gap>, LogError> {
+        if !self.gap.as_ref().is_some_and(|g| force || g.settled()) {
+            return Ok(None);
+        }
+        let Some(pending) = self.gap.take() else {
+            return Ok(None);
+        };
+        let gap = pending.gap;
+        self.write_metadata(META_GAP, gap.to_metadata())?;
+        self.stats.gaps += 1;
+        self.stats.lost += gap.lost();
+        Ok(Some(gap))
+    }
+
     /// Ends the current chunk and pushes it to the OS.
     pub fn flush(&mut self) -> Result<(), LogError> {
         let r = self.mcap()?.flush();
@@ -323,6 +376,8 @@ impl<W: Write + Seek> LogWriter<W> {
     }
 
     fn finish_inner(&mut self) -> Result<WriteStats, LogError> {
+        // A gap still open is recorded with what is known.
+        self.settle_gap(true)?;
         let r = self.mcap()?.finish();
         self.check("cannot finish", r)?;
         Ok(self.stats.clone())

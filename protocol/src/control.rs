@@ -102,6 +102,19 @@ pub enum Control {
     Dropped {
         count: u64,
     },
+    /// From a client: how long the hub may hear nothing from it before it
+    /// closes the link (a short stall then costs no queue). From the hub:
+    /// the timeout granted, the request clamped to the hub's bounds.
+    PingTimeout {
+        ms: u32,
+    },
+    /// From the hub, right after the welcome: when this process's previous
+    /// link closed (`at`, ns since the epoch), `count` frames queued for it
+    /// were discarded undelivered (and never announced by `Dropped`).
+    Discarded {
+        count: u64,
+        at: u64,
+    },
 }
 
 /// Why a handshake record was not accepted.

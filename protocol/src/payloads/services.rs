@@ -52,11 +52,16 @@ pub struct LoggerStatus {
     /// Bytes written so far.
     #[schemars(extend("unit" = "B"))]
     pub bytes: u64,
-    /// Messages the hub dropped for the logger.
+    /// Messages the hub dropped for the logger (discarded when it closed
+    /// the logger's link included).
     pub drops: u64,
     /// Empty while writing works; else the write error (disk full...) that
     /// stopped the logger.
     pub error: String,
+    /// Times the link to the hub broke (a gap record each in the log).
+    pub gaps: u64,
+    /// Frames lost in those gaps, once each gap's record is written.
+    pub lost: u64,
 }
 
 /// Playback's progress.

@@ -8,6 +8,12 @@
 //! flushed (chunk closed and handed to the OS) every `flush_interval`, so
 //! a SIGKILL loses at most that much. A write error (disk full...) is
 //! published in LOGGER_STATUS and ends the process with an error.
+//!
+//! Losses are never silent: the logger asks the hub for a long ping
+//! timeout (a short stall costs nothing), and when its link breaks anyway
+//! it writes a gap record (`oberon_logfile::gap`) with the span, the hub's
+//! count of frames it discarded and each source's skipped seq numbers,
+//! and counts gaps and frames lost in LOGGER_STATUS and the end record.
 
 use std::collections::BTreeMap;
 use std::future::Future;
@@ -19,6 +25,7 @@ use std::time::{Duration, Instant};
 use oberon_client::{Comms, CommsEvent, Options};
 use oberon_protocol::payloads::{LoggerStatus, LOGGER_STATUS};
 use oberon_protocol::{now_ns, Frame};
+use tokio::sync::broadcast::error::RecvError;
 use tokio::sync::mpsc;
 
 use oberon_logfile::format::{self, compact_time, rfc3339, META_END, META_LOG, META_MISSION};
@@ -50,7 +57,10 @@ impl LoggerConfig {
     pub fn new(opts: Options, log_dir: impl Into<PathBuf>) -> LoggerConfig {
         LoggerConfig {
             // The hub keeps up to a million frames / 1 GiB for us.
-            opts: opts.queue(1 << 20, 1 << 30).subscription_capacity(1 << 13),
+            opts: opts
+                .queue(1 << 20, 1 << 30)
+                .subscription_capacity(1 << 13)
+                .hub_ping_timeout(Some(DEFAULT_PING_TIMEOUT)),
             log_dir: log_dir.into(),
             mission: None,
             flush_interval: Duration::from_secs(1),
@@ -63,6 +73,10 @@ impl LoggerConfig {
     }
 }
 
+/// The ping timeout the logger asks of the hub: a stall shorter than this
+/// (a SIGSTOP, a slow disk) costs its queue nothing.
+pub const DEFAULT_PING_TIMEOUT: Duration = Duration::from_secs(30);
+
 /// What a run wrote.
 #[derive(Debug, Clone, Default)]
 pub struct LoggerSummary {
@@ -70,6 +84,8 @@ pub struct LoggerSummary {
     pub messages: u64,
     pub bytes: u64,
     pub drops: u64,
+    pub gaps: u64,
+    pub lost: u64,
 }
 
 #[derive(Debug, Default)]
@@ -77,6 +93,8 @@ struct Shared {
     messages: AtomicU64,
     bytes: AtomicU64,
     drops: AtomicU64,
+    gaps: AtomicU64,
+    lost: AtomicU64,
     file: Mutex<String>,
     files: Mutex<Vec<PathBuf>>,
     error: Mutex<Option<String>>,
@@ -93,6 +111,12 @@ enum Cmd {
     /// per-frame path.
     Frames(u64, Vec<Frame>, tokio::sync::OwnedSemaphorePermit),
     Flush,
+    /// The link broke at this time (after every frame it brought).
+    GapBegin(u64, String),
+    /// Connected again at this time.
+    GapEnd(u64),
+    /// The hub's count of frames it discarded when it closed the link.
+    HubDiscarded(u64),
 }
 
 /// Frames handed to the writing thread at once, at most.
@@ -214,7 +238,24 @@ impl<'a> FileWriter<'a> {
                 .is_some_and(|d| self.opened.elapsed() >= d)
     }
 
+    /// Writes the open gap's record once it has settled (or now).
+    fn settle_gap(&mut self, force: bool) -> Result<(), LogError> {
+        if let Some(gap) = self.log.settle_gap(force)? {
+            self.dirty = true;
+            self.shared.lost.fetch_add(gap.lost(), Ordering::Relaxed);
+            tracing::warn!(
+                lost = gap.lost(),
+                hub_discarded = ?gap.hub_discarded,
+                seq_missing = gap.seq_missing(),
+                "gap recorded: {}",
+                gap.reason
+            );
+        }
+        Ok(())
+    }
+
     fn close(mut self) -> Result<PathBuf, LogError> {
+        self.settle_gap(true)?;
         let stats = self.log.stats().clone();
         let end = now_ns();
         let mut meta = BTreeMap::new();
@@ -230,6 +271,9 @@ impl<'a> FileWriter<'a> {
             "seq_gaps".to_owned(),
             serde_json::to_string(&stats.seq_gaps).unwrap_or_default(),
         );
+        // Gap records in this file and the frames they lost.
+        meta.insert("gaps".to_owned(), stats.gaps.to_string());
+        meta.insert("lost".to_owned(), stats.lost.to_string());
         self.log.write_metadata(META_END, meta)?;
         let path = self.log.path().to_owned();
         self.log.close()?;
@@ -254,9 +298,25 @@ fn write_loop(
                 for frame in &frames {
                     file.write(t, frame)?;
                 }
+                file.settle_gap(false)?;
                 file.flush_if_due()?;
             }
-            Cmd::Flush => file.flush()?,
+            Cmd::Flush => {
+                file.settle_gap(false)?;
+                file.flush()?;
+            }
+            Cmd::GapBegin(at, reason) => {
+                if file.log.begin_gap(at, &reason)?.is_some() {
+                    tracing::warn!("a gap began before the last one settled");
+                }
+                shared.gaps.fetch_add(1, Ordering::Relaxed);
+            }
+            Cmd::GapEnd(at) => file.log.end_gap(at),
+            Cmd::HubDiscarded(count) => {
+                if !file.log.gap_hub_discarded(count) {
+                    tracing::warn!(count, "the hub discarded frames outside a gap");
+                }
+            }
         }
         if file.rotation_due() {
             let _ = file.part;
@@ -311,8 +371,11 @@ pub async fn run(
         bytes: shared.bytes.load(Ordering::Relaxed),
         drops: shared.drops.load(Ordering::Relaxed),
         error,
+        gaps: shared.gaps.load(Ordering::Relaxed),
+        lost: shared.lost.load(Ordering::Relaxed),
     };
     let mut failed = false;
+    let mut disconnected = false;
     let mut batch = Vec::with_capacity(BATCH);
     loop {
         tokio::select! {
@@ -336,9 +399,33 @@ pub async fn run(
                 }
                 Err(e) => tracing::warn!("{e}"),
             },
+            // Biased: the subscription is empty when an event is taken, so
+            // a gap begins after every frame the broken link brought.
             ev = events.recv() => {
-                if let Ok(CommsEvent::Dropped { .. }) = ev {
-                    shared.drops.store(comms.dropped(), Ordering::Relaxed);
+                let cmd = match ev {
+                    Ok(CommsEvent::Dropped { .. }) => None,
+                    Ok(CommsEvent::Disconnected { reason }) => {
+                        disconnected = true;
+                        Some(Cmd::GapBegin(now_ns(), reason))
+                    }
+                    Ok(CommsEvent::Connected) if disconnected => {
+                        disconnected = false;
+                        Some(Cmd::GapEnd(now_ns()))
+                    }
+                    Ok(CommsEvent::Discarded { count, .. }) => Some(Cmd::HubDiscarded(count)),
+                    Ok(_) => None,
+                    Err(RecvError::Lagged(n)) => {
+                        tracing::warn!("{n} link events missed: a gap may go unrecorded");
+                        None
+                    }
+                    Err(RecvError::Closed) => None,
+                };
+                shared.drops.store(comms.dropped(), Ordering::Relaxed);
+                if let Some(cmd) = cmd {
+                    if tx.send(cmd).await.is_err() {
+                        failed = true;
+                        break;
+                    }
                 }
             }
             _ = tick.tick() => {
@@ -366,6 +453,8 @@ pub async fn run(
         messages: shared.messages.load(Ordering::Relaxed),
         bytes: shared.bytes.load(Ordering::Relaxed),
         drops: shared.drops.load(Ordering::Relaxed),
+        gaps: shared.gaps.load(Ordering::Relaxed),
+        lost: shared.lost.load(Ordering::Relaxed),
     };
     match result {
         Ok(()) if !failed => {

@@ -46,7 +46,9 @@ pub async fn run(comms: Comms, state: Arc<Mutex<State>>, mut stop: watch::Receiv
                     s.link.connected = false;
                     s.link.last_error = Some(format!("hub link lost: {reason}"));
                 }
-                Ok(CommsEvent::Dropped { count }) => lock(&state).link.dropped += count,
+                Ok(CommsEvent::Dropped { count } | CommsEvent::Discarded { count, .. }) => {
+                    lock(&state).link.dropped += count
+                }
                 Ok(CommsEvent::DeliveryError { dest, reason, .. }) => {
                     lock(&state).link.last_error = Some(format!("delivery to {dest}: {reason}"));
                 }

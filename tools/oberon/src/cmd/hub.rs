@@ -25,6 +25,10 @@ pub struct HubArgs {
     /// the hub pings every second).
     #[arg(long, default_value_t = 5.0)]
     pub ping_timeout: f64,
+    /// The longest ping timeout a client may ask for (the logger asks for
+    /// 30 s, so that a short stall does not cost its queue), seconds.
+    #[arg(long, default_value_t = HubConfig::default().max_ping_timeout.as_secs_f64())]
+    pub max_ping_timeout: f64,
     /// Bytes queued for all receivers together (a client's queue request
     /// is capped by it too).
     #[arg(long, default_value_t = HubConfig::default().queue_budget)]
@@ -153,6 +157,14 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
         oberon_protocol::units::MAX_SECONDS,
         args.ping_timeout
     );
+    // Granted in ms as a u32.
+    anyhow::ensure!(
+        args.max_ping_timeout.is_finite()
+            && args.max_ping_timeout >= 2.0
+            && args.max_ping_timeout <= 3600.0,
+        "commhub: --max-ping-timeout must be within [2, 3600] seconds, not {}",
+        args.max_ping_timeout
+    );
     // Sent to clients as a u32 in the welcome; below 1 KiB no hello fits.
     anyhow::ensure!(
         (1024..=u32::MAX as usize).contains(&args.max_frame),
@@ -182,6 +194,7 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
         token: super::read_token(args.token_file.as_ref())?,
         max_frame: args.max_frame,
         ping_timeout: Duration::from_secs_f64(args.ping_timeout),
+        max_ping_timeout: Duration::from_secs_f64(args.max_ping_timeout),
         queue_budget: args.queue_budget,
         frame_deadline,
         max_subscriptions: args.max_subscriptions,

@@ -37,6 +37,12 @@ pub struct LoggerArgs {
     /// Chunk compression: zstd, or none (faster to write, larger files).
     #[arg(long, default_value = "zstd", value_parser = ["zstd", "none"])]
     pub compression: String,
+    /// Seconds the hub may hear nothing from the logger before it closes
+    /// the link and discards the logger's queue: a shorter stall (SIGSTOP,
+    /// a slow disk) loses nothing. The hub caps it (its
+    /// --max-ping-timeout, 120 s by default); at least 2.
+    #[arg(long, default_value_t = logger::DEFAULT_PING_TIMEOUT.as_secs_f64())]
+    pub ping_timeout: f64,
     /// zstd level (1 fastest ... 19; 0 = zstd's default, 3).
     #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=19))]
     pub zstd_level: u32,
@@ -75,6 +81,14 @@ pub fn run(args: LoggerArgs) -> anyhow::Result<()> {
         cfg.mission = Some((path.clone(), text));
     }
     cfg.flush_interval = seconds("--flush-interval", args.flush_interval)?;
+    let ping_timeout = seconds("--ping-timeout", args.ping_timeout)?;
+    anyhow::ensure!(
+        ping_timeout >= oberon_hub::MIN_PING_TIMEOUT,
+        "logger: --ping-timeout must be at least {} s (the hub pings every second), not {}",
+        oberon_hub::MIN_PING_TIMEOUT.as_secs(),
+        args.ping_timeout
+    );
+    cfg.opts = cfg.opts.hub_ping_timeout(Some(ping_timeout));
     cfg.rotate_bytes = args.rotate_size;
     cfg.rotate_after = args
         .rotate_after
@@ -91,6 +105,8 @@ pub fn run(args: LoggerArgs) -> anyhow::Result<()> {
         messages = summary.messages,
         bytes = summary.bytes,
         drops = summary.drops,
+        gaps = summary.gaps,
+        lost = summary.lost,
         "logger done"
     );
     Ok(())
