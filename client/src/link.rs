@@ -3,7 +3,7 @@
 
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use bytes::BytesMut;
 use tokio::io::AsyncWriteExt;
@@ -125,6 +125,9 @@ async fn write_loop(inner: &Inner, half: &OwnedWriteHalf) -> String {
     }
 }
 
+/// A ping timeout that fires this much late means the process was stopped.
+const LATE_TIMER: Duration = Duration::from_millis(500);
+
 /// A local subscription as the reader sees it.
 #[derive(Debug, Clone)]
 pub(crate) struct Route {
@@ -179,8 +182,15 @@ async fn read_loop(inner: &Inner, mut reader: FrameReader<OwnedReadHalf>) -> Str
                 dispatch(inner, &mut cache, frame).await;
             }
         }
+        let waited = Instant::now();
         match reader.fill(inner.opts.ping_timeout).await {
             Ok(()) => {}
+            // The timer fired late: this process was not running (SIGSTOP,
+            // a swapped-out machine) and the hub may have been talking all
+            // along. Look again before calling the link dead.
+            Err(ReadError::Idle(t)) if waited.elapsed() > t + LATE_TIMER => {
+                tracing::debug!(process = %inner.opts.name, "ping timeout fired late: reading again");
+            }
             Err(ReadError::Closed | ReadError::ClosedInFrame { .. }) => {
                 return "hub closed the connection".into()
             }

@@ -31,8 +31,8 @@ impl SourceGap {
 /// One gap in a log.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Gap {
-    /// Log time of the last frame before the gap (the disconnection time
-    /// if none), ns since the epoch.
+    /// Publish stamp of the newest frame logged before the gap (the
+    /// disconnection time if none, or if earlier), ns since the epoch.
     pub start: u64,
     /// When the logger was connected again; None while it is not.
     pub end: Option<u64>,

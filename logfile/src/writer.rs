@@ -121,6 +121,8 @@ pub struct LogWriter<W: Write + Seek> {
     failed: bool,
     end: Arc<AtomicU64>,
     gap: Option<PendingGap>,
+    /// The newest header stamp logged: where a gap starts.
+    last_stamp: Option<u64>,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for LogWriter<W> {
@@ -194,6 +196,7 @@ impl<W: Write + Seek> LogWriter<W> {
             failed: false,
             end,
             gap: None,
+            last_stamp: None,
         })
     }
 
@@ -301,6 +304,10 @@ impl<W: Write + Seek> LogWriter<W> {
         if let Some(gap) = &mut self.gap {
             gap.saw(header.source, header.seq);
         }
+        self.last_stamp = Some(
+            self.last_stamp
+                .map_or(header.stamp, |s| s.max(header.stamp)),
+        );
         match self.last_seq.get_mut(header.source) {
             Some(last) => {
                 if header.seq > *last + 1 {
@@ -325,12 +332,13 @@ impl<W: Write + Seek> LogWriter<W> {
         Ok(())
     }
 
-    /// The link to the hub broke at `at` (ns): opens a gap from the last
-    /// frame logged, remembering where every source's seq stood. A gap
-    /// still open is written first.
+    /// The link to the hub broke at `at` (ns): opens a gap from the newest
+    /// frame logged (its stamp: the receive time of what a stalled logger
+    /// reads late says nothing of the hole), remembering where every
+    /// source's seq stood. A gap still open is written first.
     pub fn begin_gap(&mut self, at: u64, reason: &str) -> Result<Option<Gap>, LogError> {
         let written = self.settle_gap(true)?;
-        let start = self.stats.last_log_time.unwrap_or(at);
+        let start = self.last_stamp.map_or(at, |s| s.min(at));
         self.gap = Some(PendingGap::open(start, reason, &self.last_seq));
         Ok(written)
     }
