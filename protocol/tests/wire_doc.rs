@@ -248,6 +248,8 @@ fn control_variant_indices_match_the_document() {
             reason: String::new(),
         },
         Control::Dropped { count: 0 },
+        Control::PingTimeout { ms: 0 },
+        Control::Discarded { count: 0, at: 0 },
     ];
     let named = samples
         .iter()
@@ -260,6 +262,8 @@ fn control_variant_indices_match_the_document() {
                 Control::Pong { .. } => "Pong",
                 Control::DeliveryError { .. } => "DeliveryError",
                 Control::Dropped { .. } => "Dropped",
+                Control::PingTimeout { .. } => "PingTimeout",
+                Control::Discarded { .. } => "Discarded",
             };
             (name, encoded(c))
         })

@@ -121,7 +121,9 @@ payload_types! {
     HubProcessJoined => "HubProcessJoined",
     HubProcessLeft => "HubProcessLeft",
     HubStatus => "HubStatus",
-    LoggerStatus => "LoggerStatus",
+    // Version 2 added `gaps` and `lost`; version 1 stays readable for old logs.
+    LoggerStatus => "LoggerStatus" v 2,
+    LoggerStatusV1 => "LoggerStatus" v 1,
     PlaybackStatus => "PlaybackStatus",
     KeyValues => "KeyValues",
 }

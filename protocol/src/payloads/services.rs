@@ -59,9 +59,45 @@ pub struct LoggerStatus {
     /// stopped the logger.
     pub error: String,
     /// Times the link to the hub broke (a gap record each in the log).
+    /// New in version 2.
     pub gaps: u64,
     /// Frames lost in those gaps, once each gap's record is written.
+    /// New in version 2.
     pub lost: u64,
+}
+
+/// `LoggerStatus` as version 1 laid it out (no gap counts): never
+/// published any more, known so that logs recorded before version 2 still
+/// decode.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LoggerStatusV1 {
+    /// The log file being written.
+    pub file: String,
+    /// Messages written so far.
+    pub messages: u64,
+    /// Bytes written so far.
+    #[schemars(extend("unit" = "B"))]
+    pub bytes: u64,
+    /// Messages the hub dropped for the logger.
+    pub drops: u64,
+    /// Empty while writing works; else the write error that stopped it.
+    pub error: String,
+}
+
+impl From<LoggerStatusV1> for LoggerStatus {
+    /// Version 1 counted no gaps: 0.
+    fn from(v1: LoggerStatusV1) -> LoggerStatus {
+        LoggerStatus {
+            file: v1.file,
+            messages: v1.messages,
+            bytes: v1.bytes,
+            drops: v1.drops,
+            error: v1.error,
+            gaps: 0,
+            lost: 0,
+        }
+    }
 }
 
 /// Playback's progress.
