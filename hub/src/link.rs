@@ -9,12 +9,10 @@ use std::time::Duration;
 use bytes::BytesMut;
 use oberon_client::net::write_all_shared;
 use oberon_client::reader::{FrameReader, ReadError};
-use oberon_protocol::control::{
-    Control, HandshakeError, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME, MAX_TOKEN_LEN,
-    MAX_VERSION_LEN,
-};
+use oberon_protocol::control::{Control, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME};
 use oberon_protocol::frame::Frame;
-use oberon_protocol::names::{is_process_name, printable, HUB_SOURCE, MAX_PROCESS_NAME};
+use oberon_protocol::handshake::{self, HelloPolicy, Refusal};
+use oberon_protocol::names::{printable, MAX_PROCESS_NAME};
 use tokio::io::AsyncWriteExt;
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::TcpStream;
@@ -152,8 +150,6 @@ async fn refuse(write_half: &mut OwnedWriteHalf, reason: RefuseReason, message: 
     let _ = write_half.shutdown().await;
 }
 
-type Refusal = (RefuseReason, String);
-
 async fn read_hello(reader: &mut FrameReader<OwnedReadHalf>) -> Result<Hello, Refusal> {
     // The caller bounds the whole handshake by HANDSHAKE_TIMEOUT.
     let frame = match reader.read_frame(HANDSHAKE_TIMEOUT).await {
@@ -166,77 +162,17 @@ async fn read_hello(reader: &mut FrameReader<OwnedReadHalf>) -> Result<Hello, Re
         }
         Err(e) => return Err((RefuseReason::BadHello, format!("before hello: {e}"))),
     };
-    Hello::decode(&frame).map_err(|e| match e {
-        HandshakeError::Version { peer, ours } => (
-            RefuseReason::ProtocolMismatch {
-                client: peer,
-                hub: ours,
-            },
-            if peer > ours {
-                format!("the client speaks protocol {peer}, this hub {ours}: upgrade the hub")
-            } else {
-                format!("the client speaks protocol {peer}, this hub {ours}: upgrade the client")
-            },
-        ),
-        other => (RefuseReason::BadHello, format!("bad hello: {other}")),
-    })
+    handshake::decode_hello(&frame)
 }
 
+/// The hub's policy applied to a hello (`oberon_protocol::handshake`, the
+/// code the `handshake` fuzz target runs).
 fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refusal> {
-    if hello
-        .token
-        .as_ref()
-        .is_some_and(|t| t.len() > MAX_TOKEN_LEN)
-    {
-        return Err((
-            RefuseReason::BadHello,
-            format!("the token is longer than {MAX_TOKEN_LEN} bytes"),
-        ));
-    }
-    if let Some(expected) = &config.token {
-        let given = hello.token.as_deref().unwrap_or("");
-        if !constant_time_eq(given.as_bytes(), expected.as_bytes()) {
-            return Err((
-                RefuseReason::AuthFailed,
-                "authentication failed: wrong or missing token".into(),
-            ));
-        }
-    }
-    if !is_process_name(&hello.name) || hello.name == HUB_SOURCE {
-        return Err((
-            RefuseReason::BadName,
-            format!(
-                "bad process name \"{}\": must be [a-z0-9_-]{{1,32}} and not {HUB_SOURCE:?}",
-                printable(&hello.name, MAX_PROCESS_NAME + 8)
-            ),
-        ));
-    }
-    if hello.version.len() > MAX_VERSION_LEN || hello.version.chars().any(char::is_control) {
-        return Err((
-            RefuseReason::BadHello,
-            format!(
-                "{}: the version string must be at most {MAX_VERSION_LEN} bytes without control characters",
-                hello.name
-            ),
-        ));
-    }
-    if hello.replay && config.replay == ReplayRule::Off {
-        return Err((
-            RefuseReason::AuthFailed,
-            format!(
-                "{}: this hub does not grant replay (start it with --replay on, or --replay live)",
-                hello.name
-            ),
-        ));
-    }
-    Ok(())
-}
-
-fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
-    if a.len() != b.len() {
-        return false;
-    }
-    a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+    let policy = HelloPolicy {
+        token: config.token.as_deref(),
+        replay_granted: config.replay != ReplayRule::Off,
+    };
+    handshake::check_hello(hello, &policy)
 }
 
 /// Reads and batches frames for the router. Returns why the link ended and

@@ -13,6 +13,7 @@ pub mod codec;
 pub mod control;
 pub mod frame;
 pub mod glob;
+pub mod handshake;
 pub mod header;
 pub mod names;
 pub mod payloads;
