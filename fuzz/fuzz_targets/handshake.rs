@@ -29,7 +29,9 @@ fuzz_target!(|data: &[u8]| {
     // What decodes encodes back to the same hello.
     let mut again = BytesMut::new();
     hello.encode(&mut again).expect("a decoded hello encodes");
-    let frame2 = split_frame(&mut again, usize::MAX).expect("frame").expect("whole");
+    let frame2 = split_frame(&mut again, usize::MAX)
+        .expect("frame")
+        .expect("whole");
     assert_eq!(Hello::decode(&frame2).expect("decodes again"), hello);
 
     for token in [None, Some("fuzz-token")] {
@@ -42,7 +44,10 @@ fuzz_target!(|data: &[u8]| {
                 Ok(()) => {
                     assert!(is_process_name(&hello.name) && hello.name != "commhub");
                     assert!(hello.version.len() <= MAX_VERSION_LEN);
-                    assert!(hello.token.as_ref().is_none_or(|t| t.len() <= MAX_TOKEN_LEN));
+                    assert!(hello
+                        .token
+                        .as_ref()
+                        .is_none_or(|t| t.len() <= MAX_TOKEN_LEN));
                     if let Some(t) = token {
                         assert_eq!(hello.token.as_deref(), Some(t));
                     }
