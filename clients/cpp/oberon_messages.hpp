@@ -525,7 +525,24 @@ namespace oberon_messages {
             static Dropped bincodeDeserialize(std::vector<uint8_t>);
         };
 
-        std::variant<Subscribe, Unsubscribe, StatusRequest, Ping, Pong, DeliveryError, Dropped> value;
+        struct PingTimeout {
+            uint32_t ms;
+
+            friend bool operator==(const PingTimeout&, const PingTimeout&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static PingTimeout bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        struct Discarded {
+            uint64_t count;
+            uint64_t at;
+
+            friend bool operator==(const Discarded&, const Discarded&);
+            std::vector<uint8_t> bincodeSerialize() const;
+            static Discarded bincodeDeserialize(std::vector<uint8_t>);
+        };
+
+        std::variant<Subscribe, Unsubscribe, StatusRequest, Ping, Pong, DeliveryError, Dropped, PingTimeout, Discarded> value;
 
         friend bool operator==(const Control&, const Control&);
         std::vector<uint8_t> bincodeSerialize() const;
@@ -628,10 +645,24 @@ namespace oberon_messages {
         uint64_t bytes;
         uint64_t drops;
         std::string error;
+        uint64_t gaps;
+        uint64_t lost;
 
         friend bool operator==(const LoggerStatus&, const LoggerStatus&);
         std::vector<uint8_t> bincodeSerialize() const;
         static LoggerStatus bincodeDeserialize(std::vector<uint8_t>);
+    };
+
+    struct LoggerStatusV1 {
+        std::string file;
+        uint64_t messages;
+        uint64_t bytes;
+        uint64_t drops;
+        std::string error;
+
+        friend bool operator==(const LoggerStatusV1&, const LoggerStatusV1&);
+        std::vector<uint8_t> bincodeSerialize() const;
+        static LoggerStatusV1 bincodeDeserialize(std::vector<uint8_t>);
     };
 
     struct Odometry {
@@ -1331,6 +1362,85 @@ template <typename Deserializer>
 oberon_messages::Control::Dropped serde::Deserializable<oberon_messages::Control::Dropped>::deserialize(Deserializer &deserializer) {
     oberon_messages::Control::Dropped obj;
     obj.count = serde::Deserializable<decltype(obj.count)>::deserialize(deserializer);
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const Control::PingTimeout &lhs, const Control::PingTimeout &rhs) {
+        if (!(lhs.ms == rhs.ms)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> Control::PingTimeout::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<Control::PingTimeout>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline Control::PingTimeout Control::PingTimeout::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<Control::PingTimeout>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::Control::PingTimeout>::serialize(const oberon_messages::Control::PingTimeout &obj, Serializer &serializer) {
+    serde::Serializable<decltype(obj.ms)>::serialize(obj.ms, serializer);
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::Control::PingTimeout serde::Deserializable<oberon_messages::Control::PingTimeout>::deserialize(Deserializer &deserializer) {
+    oberon_messages::Control::PingTimeout obj;
+    obj.ms = serde::Deserializable<decltype(obj.ms)>::deserialize(deserializer);
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const Control::Discarded &lhs, const Control::Discarded &rhs) {
+        if (!(lhs.count == rhs.count)) { return false; }
+        if (!(lhs.at == rhs.at)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> Control::Discarded::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<Control::Discarded>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline Control::Discarded Control::Discarded::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<Control::Discarded>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::Control::Discarded>::serialize(const oberon_messages::Control::Discarded &obj, Serializer &serializer) {
+    serde::Serializable<decltype(obj.count)>::serialize(obj.count, serializer);
+    serde::Serializable<decltype(obj.at)>::serialize(obj.at, serializer);
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::Control::Discarded serde::Deserializable<oberon_messages::Control::Discarded>::deserialize(Deserializer &deserializer) {
+    oberon_messages::Control::Discarded obj;
+    obj.count = serde::Deserializable<decltype(obj.count)>::deserialize(deserializer);
+    obj.at = serde::Deserializable<decltype(obj.at)>::deserialize(deserializer);
     return obj;
 }
 
@@ -2054,6 +2164,8 @@ namespace oberon_messages {
         if (!(lhs.bytes == rhs.bytes)) { return false; }
         if (!(lhs.drops == rhs.drops)) { return false; }
         if (!(lhs.error == rhs.error)) { return false; }
+        if (!(lhs.gaps == rhs.gaps)) { return false; }
+        if (!(lhs.lost == rhs.lost)) { return false; }
         return true;
     }
 
@@ -2083,6 +2195,8 @@ void serde::Serializable<oberon_messages::LoggerStatus>::serialize(const oberon_
     serde::Serializable<decltype(obj.bytes)>::serialize(obj.bytes, serializer);
     serde::Serializable<decltype(obj.drops)>::serialize(obj.drops, serializer);
     serde::Serializable<decltype(obj.error)>::serialize(obj.error, serializer);
+    serde::Serializable<decltype(obj.gaps)>::serialize(obj.gaps, serializer);
+    serde::Serializable<decltype(obj.lost)>::serialize(obj.lost, serializer);
     serializer.decrease_container_depth();
 }
 
@@ -2091,6 +2205,62 @@ template <typename Deserializer>
 oberon_messages::LoggerStatus serde::Deserializable<oberon_messages::LoggerStatus>::deserialize(Deserializer &deserializer) {
     deserializer.increase_container_depth();
     oberon_messages::LoggerStatus obj;
+    obj.file = serde::Deserializable<decltype(obj.file)>::deserialize(deserializer);
+    obj.messages = serde::Deserializable<decltype(obj.messages)>::deserialize(deserializer);
+    obj.bytes = serde::Deserializable<decltype(obj.bytes)>::deserialize(deserializer);
+    obj.drops = serde::Deserializable<decltype(obj.drops)>::deserialize(deserializer);
+    obj.error = serde::Deserializable<decltype(obj.error)>::deserialize(deserializer);
+    obj.gaps = serde::Deserializable<decltype(obj.gaps)>::deserialize(deserializer);
+    obj.lost = serde::Deserializable<decltype(obj.lost)>::deserialize(deserializer);
+    deserializer.decrease_container_depth();
+    return obj;
+}
+
+namespace oberon_messages {
+
+    inline bool operator==(const LoggerStatusV1 &lhs, const LoggerStatusV1 &rhs) {
+        if (!(lhs.file == rhs.file)) { return false; }
+        if (!(lhs.messages == rhs.messages)) { return false; }
+        if (!(lhs.bytes == rhs.bytes)) { return false; }
+        if (!(lhs.drops == rhs.drops)) { return false; }
+        if (!(lhs.error == rhs.error)) { return false; }
+        return true;
+    }
+
+    inline std::vector<uint8_t> LoggerStatusV1::bincodeSerialize() const {
+        auto serializer = serde::BincodeSerializer();
+        serde::Serializable<LoggerStatusV1>::serialize(*this, serializer);
+        return std::move(serializer).bytes();
+    }
+
+    inline LoggerStatusV1 LoggerStatusV1::bincodeDeserialize(std::vector<uint8_t> input) {
+        auto deserializer = serde::BincodeDeserializer(input);
+        auto value = serde::Deserializable<LoggerStatusV1>::deserialize(deserializer);
+        if (deserializer.get_buffer_offset() < input.size()) {
+            throw serde::deserialization_error("Some input bytes were not read");
+        }
+        return value;
+    }
+
+} // end of namespace oberon_messages
+
+template <>
+template <typename Serializer>
+void serde::Serializable<oberon_messages::LoggerStatusV1>::serialize(const oberon_messages::LoggerStatusV1 &obj, Serializer &serializer) {
+    serializer.increase_container_depth();
+    serde::Serializable<decltype(obj.file)>::serialize(obj.file, serializer);
+    serde::Serializable<decltype(obj.messages)>::serialize(obj.messages, serializer);
+    serde::Serializable<decltype(obj.bytes)>::serialize(obj.bytes, serializer);
+    serde::Serializable<decltype(obj.drops)>::serialize(obj.drops, serializer);
+    serde::Serializable<decltype(obj.error)>::serialize(obj.error, serializer);
+    serializer.decrease_container_depth();
+}
+
+template <>
+template <typename Deserializer>
+oberon_messages::LoggerStatusV1 serde::Deserializable<oberon_messages::LoggerStatusV1>::deserialize(Deserializer &deserializer) {
+    deserializer.increase_container_depth();
+    oberon_messages::LoggerStatusV1 obj;
     obj.file = serde::Deserializable<decltype(obj.file)>::deserialize(deserializer);
     obj.messages = serde::Deserializable<decltype(obj.messages)>::deserialize(deserializer);
     obj.bytes = serde::Deserializable<decltype(obj.bytes)>::deserialize(deserializer);
@@ -4239,7 +4409,8 @@ template <> struct Schema<oberon_messages::VehiclePose> { static constexpr uint3
 template <> struct Schema<oberon_messages::HubProcessJoined> { static constexpr uint32_t id = 0x3b5fbd24; static constexpr const char *name = "HubProcessJoined"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::HubProcessLeft> { static constexpr uint32_t id = 0xa85fcf64; static constexpr const char *name = "HubProcessLeft"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::HubStatus> { static constexpr uint32_t id = 0xb29f60d2; static constexpr const char *name = "HubStatus"; static constexpr uint32_t version = 1; };
-template <> struct Schema<oberon_messages::LoggerStatus> { static constexpr uint32_t id = 0xff7cec39; static constexpr const char *name = "LoggerStatus"; static constexpr uint32_t version = 1; };
+template <> struct Schema<oberon_messages::LoggerStatus> { static constexpr uint32_t id = 0xfc7ce780; static constexpr const char *name = "LoggerStatus"; static constexpr uint32_t version = 2; };
+template <> struct Schema<oberon_messages::LoggerStatusV1> { static constexpr uint32_t id = 0xff7cec39; static constexpr const char *name = "LoggerStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::PlaybackStatus> { static constexpr uint32_t id = 0x8d80d652; static constexpr const char *name = "PlaybackStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::AppStatus> { static constexpr uint32_t id = 0x6814ac12; static constexpr const char *name = "AppStatus"; static constexpr uint32_t version = 1; };
 template <> struct Schema<oberon_messages::Alarm> { static constexpr uint32_t id = 0xb56d02be; static constexpr const char *name = "Alarm"; static constexpr uint32_t version = 1; };

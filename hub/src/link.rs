@@ -2,18 +2,17 @@
 //! the router and a writer that drains the link's queue. The handshake is
 //! read with a frame limit of a few KiB and bounded fields.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use bytes::BytesMut;
 use oberon_client::reader::{FrameReader, ReadError};
 use oberon_client::stream::{ReadSide, WriteSide};
-use oberon_protocol::control::{
-    Control, HandshakeError, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME, MAX_TOKEN_LEN,
-    MAX_VERSION_LEN,
-};
+use oberon_protocol::control::{Control, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME};
 use oberon_protocol::frame::Frame;
-use oberon_protocol::names::{is_process_name, printable, HUB_SOURCE, MAX_PROCESS_NAME};
+use oberon_protocol::handshake::{self, HelloPolicy, Refusal as HelloRefusal};
+use oberon_protocol::names::{printable, MAX_PROCESS_NAME};
 use tokio::net::TcpStream;
 use tokio::sync::{mpsc, oneshot};
 use tokio::time::Instant;
@@ -114,10 +113,12 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         budget,
     ));
     let (reply_tx, reply_rx) = oneshot::channel();
+    let ping_timeout = Arc::new(AtomicU64::new(config.ping_timeout.as_millis() as u64));
     let join = Event::Join {
         hello,
         address: address.clone(),
         queue: queue.clone(),
+        ping_timeout: ping_timeout.clone(),
         reply: reply_tx,
     };
     if events.send(join).await.is_err() {
@@ -151,7 +152,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
                 queue.attach(direct);
             }
             tokio::select! {
-                r = read_loop(link, reader, &config, &events) => r,
+                r = read_loop(link, reader, &ping_timeout, &events) => r,
                 r = write_loop(&queue, &mut write_half) => (r, false),
             }
         }
@@ -177,9 +178,7 @@ async fn refuse(write_half: &mut WriteSide, reason: RefuseReason, message: Strin
     write_half.shutdown().await;
 }
 
-type Refused = (RefuseReason, String);
-
-async fn read_hello(reader: &mut FrameReader<ReadSide>) -> Result<Hello, Refused> {
+async fn read_hello(reader: &mut FrameReader<ReadSide>) -> Result<Hello, HelloRefusal> {
     // The caller bounds the whole handshake by its deadline.
     let frame = match reader.read_frame(HANDSHAKE_TIMEOUT).await {
         Ok(frame) => frame,
@@ -191,77 +190,17 @@ async fn read_hello(reader: &mut FrameReader<ReadSide>) -> Result<Hello, Refused
         }
         Err(e) => return Err((RefuseReason::BadHello, format!("before hello: {e}"))),
     };
-    Hello::decode(&frame).map_err(|e| match e {
-        HandshakeError::Version { peer, ours } => (
-            RefuseReason::ProtocolMismatch {
-                client: peer,
-                hub: ours,
-            },
-            if peer > ours {
-                format!("the client speaks protocol {peer}, this hub {ours}: upgrade the hub")
-            } else {
-                format!("the client speaks protocol {peer}, this hub {ours}: upgrade the client")
-            },
-        ),
-        other => (RefuseReason::BadHello, format!("bad hello: {other}")),
-    })
+    handshake::decode_hello(&frame)
 }
 
-fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), Refused> {
-    if hello
-        .token
-        .as_ref()
-        .is_some_and(|t| t.len() > MAX_TOKEN_LEN)
-    {
-        return Err((
-            RefuseReason::BadHello,
-            format!("the token is longer than {MAX_TOKEN_LEN} bytes"),
-        ));
-    }
-    if let Some(expected) = &config.token {
-        let given = hello.token.as_deref().unwrap_or("");
-        if !constant_time_eq(given.as_bytes(), expected.as_bytes()) {
-            return Err((
-                RefuseReason::AuthFailed,
-                "authentication failed: wrong or missing token".into(),
-            ));
-        }
-    }
-    if !is_process_name(&hello.name) || hello.name == HUB_SOURCE {
-        return Err((
-            RefuseReason::BadName,
-            format!(
-                "bad process name \"{}\": must be [a-z0-9_-]{{1,32}} and not {HUB_SOURCE:?}",
-                printable(&hello.name, MAX_PROCESS_NAME + 8)
-            ),
-        ));
-    }
-    if hello.version.len() > MAX_VERSION_LEN || hello.version.chars().any(char::is_control) {
-        return Err((
-            RefuseReason::BadHello,
-            format!(
-                "{}: the version string must be at most {MAX_VERSION_LEN} bytes without control characters",
-                hello.name
-            ),
-        ));
-    }
-    if hello.replay && config.replay == ReplayRule::Off {
-        return Err((
-            RefuseReason::AuthFailed,
-            format!(
-                "{}: this hub does not grant replay (start it with --replay on, or --replay live)",
-                hello.name
-            ),
-        ));
-    }
-    Ok(())
-}
-
-fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
-    if a.len() != b.len() {
-        return false;
-    }
-    a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+/// The hub's policy applied to a hello (`oberon_protocol::handshake`, the
+/// code the `handshake` fuzz target runs).
+fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), HelloRefusal> {
+    let policy = HelloPolicy {
+        token: config.token.as_deref(),
+        replay_granted: config.replay != ReplayRule::Off,
+    };
+    handshake::check_hello(hello, &policy)
 }
 
 /// Reads and batches frames for the router. Returns why the link ended and
@@ -269,7 +208,7 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 async fn read_loop(
     link: LinkId,
     mut reader: FrameReader<ReadSide>,
-    config: &HubConfig,
+    ping_timeout: &AtomicU64,
     events: &mpsc::Sender<Event>,
 ) -> (String, bool) {
     loop {
@@ -291,7 +230,8 @@ async fn read_loop(
         if let Some(reason) = violation {
             return (reason, true);
         }
-        match reader.fill(config.ping_timeout).await {
+        let idle = Duration::from_millis(ping_timeout.load(Ordering::Relaxed));
+        match reader.fill(idle).await {
             Ok(()) => {}
             Err(ReadError::Closed) => return ("closed by peer".into(), false),
             Err(ReadError::Idle(t)) => {
@@ -306,9 +246,13 @@ async fn read_loop(
     }
 }
 
+/// Drains the queue to the socket, telling the queue how many frames are
+/// out, so that a close counts only those that never left.
 async fn write_loop(queue: &LinkQueue, write_half: &mut WriteSide) -> String {
     let mut batch = Batch::default();
     let mut out = BytesMut::with_capacity(COALESCE);
+    // Frames coalesced in `out`, not yet written.
+    let mut pending = 0u64;
     loop {
         if let Err(reason) = queue.take(&mut batch).await {
             return reason;
@@ -317,6 +261,7 @@ async fn write_loop(queue: &LinkQueue, write_half: &mut WriteSide) -> String {
             if let Err(e) = write_half.write_all(&tail).await {
                 return format!("write failed: {e}");
             }
+            queue.sent(1);
         }
         if batch.dropped > 0 {
             // The gap comes before the frames that survived it.
@@ -327,14 +272,15 @@ async fn write_loop(queue: &LinkQueue, write_half: &mut WriteSide) -> String {
         }
         for frame in batch.frames.drain(..) {
             let result = if frame.len() >= DIRECT_WRITE {
-                match flush(write_half, &mut out).await {
-                    Ok(()) => write_half.write_all(&frame).await,
+                match flush(write_half, &mut out, queue, &mut pending).await {
+                    Ok(()) => write_half.write_all(&frame).await.map(|()| queue.sent(1)),
                     Err(e) => Err(e),
                 }
             } else {
                 out.extend_from_slice(&frame);
+                pending += 1;
                 if out.len() >= COALESCE {
-                    flush(write_half, &mut out).await
+                    flush(write_half, &mut out, queue, &mut pending).await
                 } else {
                     Ok(())
                 }
@@ -343,17 +289,23 @@ async fn write_loop(queue: &LinkQueue, write_half: &mut WriteSide) -> String {
                 return format!("write failed: {e}");
             }
         }
-        if let Err(e) = flush(write_half, &mut out).await {
+        if let Err(e) = flush(write_half, &mut out, queue, &mut pending).await {
             return format!("write failed: {e}");
         }
         queue.written();
     }
 }
 
-async fn flush(write_half: &mut WriteSide, out: &mut BytesMut) -> std::io::Result<()> {
+async fn flush(
+    write_half: &mut WriteSide,
+    out: &mut BytesMut,
+    queue: &LinkQueue,
+    pending: &mut u64,
+) -> std::io::Result<()> {
     if !out.is_empty() {
         write_half.write_all(out).await?;
         out.clear();
+        queue.sent(std::mem::take(pending));
     }
     Ok(())
 }

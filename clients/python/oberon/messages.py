@@ -156,6 +156,19 @@ class Control__Dropped(Control):
     INDEX = 6  # type: int
     count: st.uint64
 
+
+@dataclass(frozen=True)
+class Control__PingTimeout(Control):
+    INDEX = 7  # type: int
+    ms: st.uint32
+
+
+@dataclass(frozen=True)
+class Control__Discarded(Control):
+    INDEX = 8  # type: int
+    count: st.uint64
+    at: st.uint64
+
 Control.VARIANTS = [
     Control__Subscribe,
     Control__Unsubscribe,
@@ -164,6 +177,8 @@ Control.VARIANTS = [
     Control__Pong,
     Control__DeliveryError,
     Control__Dropped,
+    Control__PingTimeout,
+    Control__Discarded,
 ]
 
 
@@ -414,6 +429,8 @@ class LoggerStatus:
     bytes: st.uint64
     drops: st.uint64
     error: str
+    gaps: st.uint64
+    lost: st.uint64
 
     def bincode_serialize(self) -> bytes:
         return bincode.serialize(self, LoggerStatus)
@@ -421,6 +438,25 @@ class LoggerStatus:
     @staticmethod
     def bincode_deserialize(input: bytes) -> 'LoggerStatus':
         v, buffer = bincode.deserialize(input, LoggerStatus)
+        if buffer:
+            raise st.DeserializationError("Some input bytes were not read");
+        return v
+
+
+@dataclass(frozen=True)
+class LoggerStatusV1:
+    file: str
+    messages: st.uint64
+    bytes: st.uint64
+    drops: st.uint64
+    error: str
+
+    def bincode_serialize(self) -> bytes:
+        return bincode.serialize(self, LoggerStatusV1)
+
+    @staticmethod
+    def bincode_deserialize(input: bytes) -> 'LoggerStatusV1':
+        v, buffer = bincode.deserialize(input, LoggerStatusV1)
         if buffer:
             raise st.DeserializationError("Some input bytes were not read");
         return v
@@ -1105,7 +1141,8 @@ PAYLOAD_TYPES = [
     ("HubProcessJoined", 1, 0x3b5fbd24, HubProcessJoined),
     ("HubProcessLeft", 1, 0xa85fcf64, HubProcessLeft),
     ("HubStatus", 1, 0xb29f60d2, HubStatus),
-    ("LoggerStatus", 1, 0xff7cec39, LoggerStatus),
+    ("LoggerStatus", 2, 0xfc7ce780, LoggerStatus),
+    ("LoggerStatus", 1, 0xff7cec39, LoggerStatusV1),
     ("PlaybackStatus", 1, 0x8d80d652, PlaybackStatus),
     ("AppStatus", 1, 0x6814ac12, AppStatus),
     ("Alarm", 1, 0xb56d02be, Alarm),
@@ -1137,7 +1174,7 @@ MESSAGES = [
     ("HUB_PROCESS_JOINED", 0x3b5fbd24),
     ("HUB_PROCESS_LEFT", 0xa85fcf64),
     ("HUB_STATUS", 0xb29f60d2),
-    ("LOGGER_STATUS", 0xff7cec39),
+    ("LOGGER_STATUS", 0xfc7ce780),
     ("PLAYBACK_STATUS", 0x8d80d652),
     ("APP_STATUS", 0x6814ac12),
     ("ALARM", 0xb56d02be),
