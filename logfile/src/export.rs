@@ -202,7 +202,8 @@ pub fn raw_frame_schema() -> Value {
     })
 }
 
-fn raw_frame(h: &HeaderRef<'_>, payload: &[u8]) -> Value {
+/// A frame exported undecodable, as [`raw_frame_schema`] describes it.
+pub fn raw_frame(h: &HeaderRef<'_>, payload: &[u8]) -> Value {
     json!({
         "header": {
             "name": h.name,

@@ -33,8 +33,10 @@ use oberon_client::{Comms, ConnectError, Options};
 use tokio::net::TcpListener;
 use tokio::sync::watch;
 
-pub use auth::random_token;
-pub use conn::{Limits, DEFAULT_MAX_CONNECTIONS, DEFAULT_REQUEST_TIMEOUT};
+// The token policy and the bounded listener are shared with the Foxglove
+// server (tools/foxglove), so that both check a browser the same way.
+pub use auth::{random_token, Auth};
+pub use conn::{BoundedListener, Limits, Peer, DEFAULT_MAX_CONNECTIONS, DEFAULT_REQUEST_TIMEOUT};
 
 /// The default page address: loopback only.
 pub const DEFAULT_LISTEN: &str = "127.0.0.1:8080";
