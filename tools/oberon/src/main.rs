@@ -60,6 +60,8 @@ enum Command {
     Sonar(cmd::sonar::SonarArgs),
     /// The Principal Systems Display: the suite live in a browser.
     Psd(cmd::psd::PsdArgs),
+    /// The suite live in Foxglove: a Foxglove WebSocket server with the 3D scene.
+    Foxglove(cmd::foxglove::FoxgloveArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -84,6 +86,7 @@ fn main() -> std::process::ExitCode {
         Command::Pid(args) => cmd::pid::run(args),
         Command::Sonar(args) => cmd::sonar::run(args),
         Command::Psd(args) => cmd::psd::run(args),
+        Command::Foxglove(args) => cmd::foxglove::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -2,9 +2,10 @@
 //! and the MCAP export alike. Frames: `world` (the pool, x along it, y
 //! across, z up, so z = -depth) and one vehicle frame per source of the
 //! vehicle's pose: `vehicle_truth` (SIM_TRUTH), `vehicle_gpf` and
-//! `vehicle_amf` (VEHICLE_POSE, turned by the latest HEADING). Sonar data
-//! is in the vehicle frame of the truth when a simulation runs, else the
-//! GPF's.
+//! `vehicle_amf` (VEHICLE_POSE, turned by the latest HEADING). A ping is
+//! drawn in the vehicle frame of the truth when a simulation runs, else
+//! the GPF's (nothing before the first pose); returns and observations of
+//! the current scan are placed in the world at that pose.
 //!
 //! The scene only builds a derived message that `wanted` asks for, and
 //! the caller only decodes the inputs such a message needs ([`Derived::inputs`])
@@ -187,12 +188,13 @@ impl Scene {
                 .any(|&d| wanted(d) && d.inputs().contains(&name))
     }
 
-    /// The frame sonar data is drawn in now.
-    fn sonar_frame(&self) -> &'static str {
-        if self.truth.is_some() {
-            VEHICLE_TRUTH
-        } else {
-            VEHICLE_GPF
+    /// The frame sonar data is drawn in now: one whose transform has been
+    /// sent (none before the first pose).
+    fn sonar_frame(&self) -> Option<&'static str> {
+        match (self.truth, self.gpf) {
+            (Some(_), _) => Some(VEHICLE_TRUTH),
+            (None, Some(_)) => Some(VEHICLE_GPF),
+            (None, None) => None,
         }
     }
 
@@ -305,8 +307,9 @@ impl Scene {
                     return out;
                 };
                 self.advance_sweep(p.bearing);
-                let frame = self.sonar_frame();
-                emit(Derived::SonarPing, &mut || build::ping(ns, frame, &p));
+                if let Some(frame) = self.sonar_frame() {
+                    emit(Derived::SonarPing, &mut || build::ping(ns, frame, &p));
+                }
             }
             "PRINCIPAL_RETURN" | "LANDMARK_OBS" => {
                 let observation = name == "LANDMARK_OBS";

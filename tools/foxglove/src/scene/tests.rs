@@ -74,6 +74,17 @@ fn poses_give_transforms_tracks_and_the_scan_lands_in_the_world() {
 #[test]
 fn a_ping_is_a_point_per_echo() {
     let mut s = Scene::new();
+    let ping = json!({"bearing": 0.0, "max_range": 4.0, "bins": [0, 10, 0, 200]});
+    assert!(
+        s.ingest("SONAR_PING", 9, &ping, all).is_empty(),
+        "no pose yet, no frame"
+    );
+    s.ingest(
+        "VEHICLE_POSE",
+        8,
+        &json!({"filter": "gpf", "x": 1.0, "y": 1.0, "cov": [1.0, 0.0, 0.0, 1.0]}),
+        all,
+    );
     let out = s.ingest(
         "SONAR_PING",
         9,

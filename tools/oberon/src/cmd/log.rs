@@ -43,6 +43,9 @@ pub enum Format {
     /// MCAP with JSON messages and the catalogue's strict JSON Schemas
     /// (Foxglove, mcap Python); undecodable frames raw with their header.
     McapJson,
+    /// MCAP for Foxglove with the 3D scene: the json channels (topics
+    /// `/<NAME>`) plus the derived `foxglove.*` scene channels.
+    Foxglove,
 }
 
 #[derive(Debug, Subcommand)]
@@ -156,6 +159,29 @@ pub fn run(args: LogArgs) -> anyhow::Result<()> {
                     let f = std::fs::File::create(o)
                         .with_context(|| format!("cannot create {}", o.display()))?;
                     export::export_mcap_json(&file, &sel, std::io::BufWriter::new(f), o)?
+                }
+                (Format::Foxglove, None) => {
+                    anyhow::bail!("--format foxglove needs an output file: -o OUT.mcap")
+                }
+                (Format::Foxglove, Some(o)) => {
+                    let f = std::fs::File::create(o)
+                        .with_context(|| format!("cannot create {}", o.display()))?;
+                    let r = oberon_foxglove::export::export_mcap(
+                        &file,
+                        &sel,
+                        std::io::BufWriter::new(f),
+                        o,
+                    )?;
+                    eprintln!(
+                        "oberon log: {} derived scene messages{}",
+                        r.derived,
+                        if r.undecodable > 0 {
+                            format!(", {} undecodable frames left out", r.undecodable)
+                        } else {
+                            String::new()
+                        }
+                    );
+                    r.log
                 }
             };
             warn_problems(&file, &report.problems);

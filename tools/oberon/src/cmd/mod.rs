@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod client_args;
+pub mod foxglove;
 pub mod gpf;
 pub mod hub;
 pub mod launch;

@@ -50,6 +50,7 @@ pub struct Mission {
     pub pid: oberon_pid::Settings,
     pub sonar: oberon_sonar::SonarConfig,
     pub psd: PsdSettings,
+    pub foxglove: FoxgloveSettings,
     /// `[[machine]]`: which machine runs which groups, and its hub.
     pub machines: Vec<MachineSpec>,
     /// The folder relative paths of the mission start from (absolute).
@@ -139,6 +140,8 @@ struct Document {
     sonar: oberon_sonar::SonarConfig,
     #[serde(default)]
     psd: PsdSettings,
+    #[serde(default)]
+    foxglove: FoxgloveSettings,
     /// Read by `oberon gpf` itself; parsed here so a bad key fails at launch.
     #[serde(default)]
     #[allow(dead_code)]
@@ -211,6 +214,24 @@ impl Default for PsdSettings {
     fn default() -> Self {
         PsdSettings {
             listen: oberon_psd::DEFAULT_LISTEN.into(),
+        }
+    }
+}
+
+/// `[foxglove]`: the Foxglove server's settings (`oberon foxglove` reads
+/// them; its `--listen` wins).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FoxgloveSettings {
+    /// Where Foxglove connects, HOST:PORT; port 0 takes a free one (the
+    /// URL it prints names the port it got).
+    pub listen: String,
+}
+
+impl Default for FoxgloveSettings {
+    fn default() -> Self {
+        FoxgloveSettings {
+            listen: oberon_foxglove::DEFAULT_LISTEN.into(),
         }
     }
 }
@@ -332,6 +353,7 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     check_info(&doc.mission).map_err(|(k, m)| at(format!("mission.{k}"), m))?;
     check_launch(&doc.launch).map_err(|(k, m)| at(format!("launch.{k}"), m))?;
     check_psd(&doc.psd).map_err(|(k, m)| at(format!("psd.{k}"), m))?;
+    check_listen(&doc.foxglove.listen).map_err(|(k, m)| at(format!("foxglove.{k}"), m))?;
     check_processes(&doc.process).map_err(|(k, m)| at(k, m))?;
     check_machines(&doc.machine).map_err(|(k, m)| at(k, m))?;
     let mut machines = doc.machine;
@@ -374,6 +396,7 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
         pid: doc.pid,
         sonar: doc.sonar,
         psd: doc.psd,
+        foxglove: doc.foxglove,
         machines,
         base,
         text: text.to_owned(),
@@ -440,10 +463,14 @@ fn check_launch(l: &LaunchSettings) -> Result<(), (&'static str, String)> {
 }
 
 fn check_psd(p: &PsdSettings) -> Result<(), (&'static str, String)> {
-    if !is_host_port(&p.listen) {
+    check_listen(&p.listen)
+}
+
+fn check_listen(listen: &str) -> Result<(), (&'static str, String)> {
+    if !is_host_port(listen) {
         return Err((
             "listen",
-            format!("{:?} is not HOST:PORT (port 0: any free port)", p.listen),
+            format!("{listen:?} is not HOST:PORT (port 0: any free port)"),
         ));
     }
     Ok(())
