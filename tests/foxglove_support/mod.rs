@@ -37,9 +37,14 @@ pub fn npm_ready() {
 
 /// Runs `node client.js ARGS...` and returns its `RESULT` object.
 pub fn node(args: &[&str], timeout: Duration) -> Value {
+    node_script("client.js", args, timeout)
+}
+
+/// Runs `node SCRIPT ARGS...` in tests/foxglove_js; its `RESULT` object.
+pub fn node_script(script: &str, args: &[&str], timeout: Duration) -> Value {
     npm_ready();
     let mut child = Command::new("node")
-        .arg("client.js")
+        .arg(script)
         .args(args)
         .current_dir(js_dir())
         .stdout(Stdio::piped())
@@ -50,7 +55,7 @@ pub fn node(args: &[&str], timeout: Duration) -> Value {
     while child.try_wait().expect("wait node").is_none() {
         if std::time::Instant::now() > deadline {
             let _ = child.kill();
-            panic!("node client.js {args:?} did not finish within {timeout:?}");
+            panic!("node {script} {args:?} did not finish within {timeout:?}");
         }
         std::thread::sleep(Duration::from_millis(50));
     }
@@ -61,7 +66,7 @@ pub fn node(args: &[&str], timeout: Duration) -> Value {
         .find_map(|l| l.strip_prefix("RESULT "))
         .unwrap_or_else(|| {
             panic!(
-                "node client.js {args:?} gave no result:\n{stdout}\n{}",
+                "node {script} {args:?} gave no result:\n{stdout}\n{}",
                 String::from_utf8_lossy(&out.stderr)
             )
         });

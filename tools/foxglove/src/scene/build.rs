@@ -2,7 +2,7 @@
 //! transforms, the pool and its targets, the maps, a ping, the scan and
 //! the tracks.
 
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::VecDeque;
 
 use base64::Engine;
 use oberon_protocol::payloads::{MapAbsolute, MapFilter, MapRelative, SimWorld, SonarPing};
@@ -86,13 +86,13 @@ pub fn absolute_map(ns: u64, m: &MapAbsolute) -> Value {
     scene_update(vec![delete_all(ns)], entities)
 }
 
-/// The constrained relative states x_j - x_i as segments from the GPF's
-/// landmark i (a state whose i the GPF has not placed is not drawn).
-pub fn relative_map(ns: u64, m: &MapRelative, landmarks: &BTreeMap<u32, [f64; 2]>) -> Value {
+/// The constrained relative states x_j - x_i as segments from landmark
+/// i where an absolute map has placed it (`anchor`); others are not drawn.
+pub fn relative_map(ns: u64, m: &MapRelative, anchor: &dyn Fn(u32) -> Option<[f64; 2]>) -> Value {
     let mut e = entity(ns, WORLD, "relative");
     let mut pts = Vec::new();
     for s in &m.constrained {
-        let Some(&[x, y]) = landmarks.get(&s.i) else {
+        let Some([x, y]) = anchor(s.i) else {
             continue;
         };
         let [dx, dy] = s.estimate;
@@ -108,32 +108,37 @@ pub fn relative_map(ns: u64, m: &MapRelative, landmarks: &BTreeMap<u32, [f64; 2]
     scene_update(vec![delete_all(ns)], if drawn { vec![e] } else { vec![] })
 }
 
-/// One ping as points along the head's bearing, one per bin with an echo,
-/// fields x, y, z, intensity (float32, little-endian).
+/// One ping as points along the head's bearing in the vehicle frame, one
+/// per bin of at least 1/16 of the ping's strongest echo (the rest is
+/// noise and would make the cloud five times the ping): fields x, y
+/// (float32) and intensity (uint8), 9 bytes a point.
 pub fn ping(ns: u64, frame: &str, p: &SonarPing) -> Option<Value> {
     if !(p.bearing.is_finite() && p.max_range.is_finite() && p.max_range > 0.0) || p.bins.is_empty()
     {
         return None;
     }
+    let floor = (p.bins.iter().copied().max().unwrap_or(0) / 16).max(1);
     let step = p.max_range / p.bins.len() as f64;
     let (c, s) = (p.bearing.cos(), p.bearing.sin());
-    let mut data = Vec::with_capacity(p.bins.len() * 16);
+    let mut data = Vec::new();
     for (k, &v) in p.bins.iter().enumerate() {
-        if v == 0 {
+        if v < floor {
             continue;
         }
         let r = (k as f64 + 0.5) * step;
-        for f in [r * c, r * s, 0.0, f64::from(v)] {
-            data.extend_from_slice(&(f as f32).to_le_bytes());
-        }
+        data.extend_from_slice(&((r * c) as f32).to_le_bytes());
+        data.extend_from_slice(&((r * s) as f32).to_le_bytes());
+        data.push(v);
     }
-    let field = |name: &str, offset: u32| json!({ "name": name, "offset": offset, "type": 7 });
+    // Types: 7 FLOAT32, 1 UINT8.
+    let field =
+        |name: &str, offset: u32, kind: u8| json!({ "name": name, "offset": offset, "type": kind });
     Some(json!({
         "timestamp": time(ns),
         "frame_id": frame,
         "pose": pose(0.0, 0.0, 0.0, 0.0),
-        "point_stride": 16,
-        "fields": [field("x", 0), field("y", 4), field("z", 8), field("intensity", 12)],
+        "point_stride": 9,
+        "fields": [field("x", 0, 7), field("y", 4, 7), field("intensity", 8, 1)],
         "data": base64::engine::general_purpose::STANDARD.encode(&data),
     }))
 }

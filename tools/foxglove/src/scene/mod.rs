@@ -35,6 +35,9 @@ pub const VEHICLE_AMF: &str = "vehicle_amf";
 pub const TRACK_POSES: usize = 2000;
 /// Returns and observations the current scan keeps at most.
 pub const SCAN_ITEMS: usize = 2000;
+/// The scan is sent at most this often (it carries every item of the
+/// turn), and at each landmark observation.
+pub const SCAN_EVERY_NS: u64 = 250_000_000;
 
 /// A derived channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -154,13 +157,16 @@ pub struct Scene {
     depth: Option<f64>,
     truth: Option<Pose>,
     gpf: Option<Pose>,
-    /// The GPF's landmarks, for anchoring the relative map.
-    landmarks: BTreeMap<u32, [f64; 2]>,
+    /// The latest landmarks of the GPF and the AMF, for anchoring the
+    /// relative map (the GPF's where it has them).
+    landmarks: [BTreeMap<u32, [f64; 2]>; 2],
     tracks: [VecDeque<(Pose, u64)>; 2],
     scan: VecDeque<ScanItem>,
     /// The head's cumulative sweep and its last bearing.
     sweep: f64,
     last_bearing: Option<f64>,
+    /// When the scan was last sent (stamp, ns).
+    scan_sent: Option<u64>,
 }
 
 fn decode<T: DeserializeOwned>(value: &Value) -> Option<T> {
@@ -284,9 +290,8 @@ impl Scene {
                 let Some(m) = decode::<MapAbsolute>(value) else {
                     return out;
                 };
-                if m.filter == MapFilter::Gpf {
-                    self.landmarks = m.landmarks.iter().map(|l| (l.id, [l.x, l.y])).collect();
-                }
+                self.landmarks[filter_index(m.filter)] =
+                    m.landmarks.iter().map(|l| (l.id, [l.x, l.y])).collect();
                 let derived = match m.filter {
                     MapFilter::Gpf => Derived::MapGpf,
                     MapFilter::Amf => Derived::MapAmf,
@@ -297,9 +302,10 @@ impl Scene {
                 let Some(m) = decode::<MapRelative>(value) else {
                     return out;
                 };
-                let landmarks = &self.landmarks;
+                let [gpf, amf] = &self.landmarks;
+                let anchor = |i: u32| gpf.get(&i).or_else(|| amf.get(&i)).copied();
                 emit(Derived::MapRelative, &mut || {
-                    Some(build::relative_map(ns, &m, landmarks))
+                    Some(build::relative_map(ns, &m, &anchor))
                 });
             }
             "SONAR_PING" => {
@@ -344,8 +350,14 @@ impl Scene {
                     label,
                     sweep: self.sweep,
                 });
-                let scan = &self.scan;
-                emit(Derived::Scan, &mut || Some(build::scan(ns, scan)));
+                let due = self
+                    .scan_sent
+                    .is_none_or(|t| ns.abs_diff(t) >= SCAN_EVERY_NS);
+                if (observation || due) && wanted(Derived::Scan) {
+                    self.scan_sent = Some(ns);
+                    let scan = &self.scan;
+                    emit(Derived::Scan, &mut || Some(build::scan(ns, scan)));
+                }
             }
             _ => {}
         }

@@ -59,7 +59,7 @@ fn poses_give_transforms_tracks_and_the_scan_lands_in_the_world() {
     }
     let out = s.ingest(
         "PRINCIPAL_RETURN",
-        5,
+        3_100_000_000,
         &json!({"bearing": 8.0, "range": 1.0}),
         all,
     );
@@ -69,6 +69,14 @@ fn poses_give_transforms_tracks_and_the_scan_lands_in_the_world() {
             .map(Vec::len),
         Some(1)
     );
+    // The scan is sent at most every SCAN_EVERY_NS.
+    let soon = s.ingest(
+        "PRINCIPAL_RETURN",
+        3_200_000_000,
+        &json!({"bearing": 8.0, "range": 1.0}),
+        all,
+    );
+    assert!(soon.is_empty());
 }
 
 #[test]
@@ -93,7 +101,11 @@ fn a_ping_is_a_point_per_echo() {
     );
     assert_eq!(out[0].value["frame_id"], VEHICLE_GPF);
     let data = out[0].value["data"].as_str().expect("base64");
-    assert_eq!(data.len(), 44, "two points of 16 bytes in base64");
+    assert_eq!(
+        data.len(),
+        12,
+        "one point of 9 bytes in base64: 10 is below 200/16"
+    );
     assert!(s
         .ingest(
             "SONAR_PING",
@@ -102,4 +114,29 @@ fn a_ping_is_a_point_per_echo() {
             all
         )
         .is_empty());
+}
+
+#[test]
+fn relative_states_hang_off_the_absolute_maps() {
+    let mut s = Scene::new();
+    let rel = json!({"unconstrained": [], "loops_used": 1, "constrained": [
+        {"i": 1, "j": 2, "estimate": [1.0, 2.0], "cov": [0.1, 0.0, 0.0, 0.1]},
+        {"i": 7, "j": 2, "estimate": [1.0, 2.0], "cov": [0.1, 0.0, 0.0, 0.1]}]});
+    let out = s.ingest("MAP_RELATIVE", 1, &rel, all);
+    assert_eq!(out[0].value["entities"], json!([]), "nothing placed yet");
+    s.ingest(
+        "MAP_ABSOLUTE",
+        2,
+        &json!({"filter": "amf", "landmarks": [
+        {"id": 1, "x": 10.0, "y": 5.0, "cov": [0.1, 0.0, 0.0, 0.1]}]}),
+        all,
+    );
+    let out = s.ingest("MAP_RELATIVE", 3, &rel, all);
+    let pts = &out[0].value["entities"][0]["lines"][0]["points"];
+    assert_eq!(
+        pts.as_array().map(Vec::len),
+        Some(2),
+        "only the state whose i is placed"
+    );
+    assert_eq!((&pts[1]["x"], &pts[1]["y"]), (&json!(11.0), &json!(7.0)));
 }
