@@ -512,6 +512,19 @@ mod tests {
     }
 
     #[test]
+    fn the_foxglove_section_is_checked() {
+        let m = load(None).expect("the embedded mission is valid");
+        assert_eq!(m.foxglove.listen, "127.0.0.1:8765");
+        let fox = m.processes.iter().find(|p| p.name.get_ref() == "foxglove");
+        assert_eq!(fox.map(|p| p.group.as_deref()), Some(Some("monitoring")));
+        let e = err(&format!("{HEAD}\n[foxglove]\nlisten = \"nowhere\"\n"));
+        assert_eq!(e.key.as_deref(), Some("foxglove.listen"), "{e}");
+        assert_eq!(e.line, Some(5), "{e}");
+        let e = err(&format!("{HEAD}\n[foxglove]\nlisen = \"127.0.0.1:0\"\n"));
+        assert!(e.message.contains("lisen"), "{e}");
+    }
+
+    #[test]
     fn unknown_keys_name_file_line_and_key() {
         let e = err(&format!("{HEAD}\n[pid.helm]\nradius = 1.0\nradios = 2.0\n"));
         assert_eq!(e.file, "m.toml");
