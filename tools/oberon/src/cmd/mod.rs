@@ -2,6 +2,7 @@
 
 pub use oberon_app::args as client_args;
 pub mod connect_hint;
+pub mod foxglove;
 pub mod gpf;
 pub mod hub;
 pub mod launch;
