@@ -19,9 +19,9 @@
 
 use serde::Serialize;
 
-use crate::angle::wrap_pi;
 use crate::config::LandmarkConfig;
 use crate::error::ConfigError;
+use oberon_protocol::units::wrap_pi;
 
 /// One ping's principal return, as the extractor sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]

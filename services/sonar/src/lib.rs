@@ -13,7 +13,8 @@
 //! (the simulated head's protocol) is pure in the same way. All I/O lives in
 //! `backend` (the bus publishing path, the sim, serial and file back ends,
 //! the fake head, raw ttys and pseudo-terminals) and `process`, the
-//! `oberon sonar` process (`run(config, shutdown)`) that picks a back end.
+//! `oberon sonar` process as an `oberon_app::App` ([`Sonar`]) that picks a
+//! back end.
 
 pub mod angle;
 pub mod backend;
@@ -45,7 +46,9 @@ pub use imagenex::Imagenex881Framer;
 pub use landmarks::{LandmarkExtractor, LandmarkObs, ReturnSample};
 pub use packet::{Packet, PacketKind};
 pub use principal::{PrincipalDetector, PrincipalReturn};
+pub use process::Sonar;
 pub use processor::{Ping, SonarProcessor};
 pub use scan::ScanHead;
 pub use seanet::SeaNetFramer;
+pub use setup::{Backend, FilePlayback, Settings};
 pub use synth::{synth_ping, Noise, Pose, SplitMix64, Target, World};

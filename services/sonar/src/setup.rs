@@ -1,10 +1,8 @@
-//! What the `oberon sonar` process is given (its back end, settings and bus
-//! options) and how it fails: the vocabulary that the process and every
-//! back end share, so that neither imports the other.
+//! What the sonar app is given (its back end and the mission's `[sonar]`)
+//! and how a back end fails: the vocabulary that the app and every back
+//! end share, so that neither imports the other.
 
 use std::path::PathBuf;
-
-use oberon_client::{ConnectError, Options, PublishError};
 
 use crate::capture::Protocol;
 use crate::config::SonarConfig;
@@ -30,28 +28,22 @@ pub enum Backend {
     },
 }
 
-/// How the sonar process runs.
+/// The sonar app's settings.
 #[derive(Debug, Clone)]
-pub struct Config {
-    pub comms: Options,
-    /// Mission seconds per wall-clock second.
-    pub time_scale: f64,
+pub struct Settings {
     pub sonar: SonarConfig,
     pub backend: Backend,
 }
 
+/// Why a back end stopped. The framework puts the process name in front.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error(transparent)]
-    Publish(#[from] PublishError),
-    #[error("sonar: bad setting sonar.{}: {}", .0.key, .0.reason)]
+    #[error("bad setting sonar.{}: {}", .0.key, .0.reason)]
     Config(#[from] ConfigError),
-    #[error("sonar: serial device {device}: {reason}")]
+    #[error("serial device {device}: {reason}")]
     Device { device: String, reason: String },
     #[error(
-        "sonar: the head on {device} stopped answering: no {wanted} after sending {request} \
+        "the head on {device} stopped answering: no {wanted} after sending {request} \
          {tries} times, {timeout_s} s apart"
     )]
     Silent {
@@ -61,7 +53,7 @@ pub enum Error {
         tries: u32,
         timeout_s: f64,
     },
-    #[error("sonar: capture {path}: {reason}")]
+    #[error("capture {path}: {reason}")]
     File { path: String, reason: String },
 }
 

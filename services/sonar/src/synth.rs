@@ -13,8 +13,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::angle::wrap_pi;
 use crate::config::SynthConfig;
+use oberon_protocol::units::wrap_pi;
 
 /// Source of randomness. Kept to one method so that callers can plug in any
 /// generator (the crate does not depend on `rand`).

@@ -133,6 +133,6 @@ fn partly_hidden(targets: &[(f64, f64)], i: usize, pose: &Pose) -> bool {
     let (r, b) = polar(&targets[i]);
     targets.iter().enumerate().any(|(j, t)| {
         let (rj, bj) = polar(t);
-        j != i && rj < r && oberon_sonar::angle::wrap_pi(bj - b).abs() < 8f64.to_radians()
+        j != i && rj < r && oberon_protocol::units::wrap_pi(bj - b).abs() < 8f64.to_radians()
     })
 }

@@ -149,7 +149,7 @@ fn one_target_gives_one_landmark_at_its_range_and_bearing() {
             "trial {trial}: range {} vs {range}",
             o.range_m
         );
-        let db = oberon_sonar::angle::wrap_pi(o.bearing - (1.0 + rel));
+        let db = oberon_protocol::units::wrap_pi(o.bearing - (1.0 + rel));
         assert!(
             db.abs() <= step,
             "trial {trial}: bearing off by {:.2} deg",

@@ -84,8 +84,8 @@ function onUpdate(m) {
     }
     for (const r of so.returns) S.sonar.returns.push(r);
     if (S.sonar.returns.length > 600) S.sonar.returns.splice(0, S.sonar.returns.length - 600);
-    for (const r of so.landmarks) S.sonar.landmarks.push(r);
-    if (S.sonar.landmarks.length > 200) S.sonar.landmarks.splice(0, S.sonar.landmarks.length - 200);
+    // The latest turn's landmarks, whole, when they changed.
+    if (so.landmarks) S.sonar.landmarks = so.landmarks;
   }
   for (const e of m.events || []) S.events.push(e);
   if (S.events.length > 200) S.events.splice(0, S.events.length - 200);
@@ -357,7 +357,7 @@ const LUT = (() => {
   }
   return out;
 })();
-// Marks shown for about two turns of the head (vehicle frame: older ones smear).
+// Principal returns shown for about two turns of the head, fading.
 const SONAR_KEEP = 6;
 let sonarMap = null; // per pixel: cell index and range fraction, rebuilt on resize
 
@@ -368,6 +368,7 @@ function drawSonar() {
   let maxRange = 0, filled = 0;
   for (const r of so.rows) if (r) { maxRange = Math.max(maxRange, r.maxRange); filled++; }
   canvas.dataset.rows = String(filled);
+  canvas.dataset.marks = String(so.landmarks.length);
   const size = Math.floor(Math.min(w, h)), R = size / 2 - 16, cx = w / 2, cy = h / 2;
   $("sonar-info").textContent = filled ? `range ${fmt(maxRange, 0)} m · ${filled}/${n} bearings` : "no pings yet";
   if (R <= 0) return;
@@ -434,8 +435,8 @@ function drawSonar() {
       const [x, y] = P(b, r); g.fillRect(x - 1.5, y - 1.5, 3, 3);
     }
     g.lineWidth = 2; g.font = "bold 11px system-ui, sans-serif";
-    for (const [tl, b, r, label] of so.landmarks) {
-      if (t - tl > SONAR_KEEP) continue;
+    // One turn's landmarks (the display drops the turn before's).
+    for (const [, b, r, label] of so.landmarks) {
       const [x, y] = P(b, r);
       g.strokeStyle = C("lm"); g.beginPath(); g.arc(x, y, 6, 0, 2 * Math.PI); g.stroke();
       if (label >= 0) { g.fillStyle = C("lm"); g.fillText(String(label), x + 11, y - 9); }

@@ -11,6 +11,9 @@
 //! control action needs it always (see `auth`). It must not compute
 //! anything the suite's processes own (no filtering, no control): it shows
 //! what is on the bus and sends PID_SETPOINT and PID_GAINS, nothing else.
+//!
+//! It is an `oberon_app::App` ([`Psd`]): frames arrive in its inbox, the
+//! web server and its browser sessions are its own tasks.
 
 mod auth;
 mod bus;
@@ -23,26 +26,34 @@ mod spy;
 mod state;
 mod view;
 
-use std::future::{Future, IntoFuture};
-use std::net::SocketAddr;
+use std::any::Any;
+use std::future::IntoFuture;
+use std::net::{SocketAddr, ToSocketAddrs};
 use std::sync::atomic::AtomicU64;
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use oberon_client::{Comms, ConnectError, Options};
+use oberon_app::{AppError, Context, Mail};
+use oberon_client::RawMessage;
 use tokio::net::TcpListener;
 use tokio::sync::watch;
+use tokio::task::JoinHandle;
 
 pub use auth::random_token;
 pub use conn::{Limits, DEFAULT_MAX_CONNECTIONS, DEFAULT_REQUEST_TIMEOUT};
 
+use crate::bus::{lock, Event};
+
 /// The default page address: loopback only.
 pub const DEFAULT_LISTEN: &str = "127.0.0.1:8080";
+/// How long a stopping display waits for browsers to close.
+const CLOSE_WAIT: Duration = Duration::from_secs(2);
 
+/// The display's settings (flags and the mission's `[psd]`).
 #[derive(Debug, Clone)]
-pub struct Config {
-    /// How to join the hub (the name is the display's on the bus).
-    pub comms: Options,
+pub struct Settings {
+    /// The hub's address, shown on the page.
+    pub hub: String,
     /// Where to serve the page, `HOST:PORT`.
     pub listen: String,
     /// The token browsers must show; `None` on loopback makes one up.
@@ -63,74 +74,60 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
-    #[error("psd: cannot listen on {addr}")]
-    Bind {
-        addr: String,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error("psd: the web server failed")]
-    Serve(#[source] std::io::Error),
 }
 
-/// A display bound to its address and joined to the hub, not yet serving.
+/// Settings whose listen address resolved and passed the token policy:
+/// checked before the display joins the hub.
 #[derive(Debug)]
-pub struct Psd {
-    listener: TcpListener,
-    addr: SocketAddr,
+pub struct Checked {
+    settings: Settings,
+    addrs: Vec<SocketAddr>,
     auth: auth::Auth,
-    comms: Comms,
-    hub: String,
-    origins: origin::Origins,
-    limits: Limits,
 }
 
-impl Psd {
-    /// Checks the policy, binds the page's address and joins the hub.
-    pub async fn bind(config: Config) -> Result<Psd, Error> {
-        let addrs: Vec<SocketAddr> = tokio::net::lookup_host(&config.listen)
-            .await
+impl Settings {
+    /// Resolves the listen address and checks the policy (another address
+    /// than loopback needs a token).
+    pub fn check(self) -> Result<Checked, Error> {
+        let addrs: Vec<SocketAddr> = self
+            .listen
+            .to_socket_addrs()
             .map_err(|source| Error::Resolve {
-                listen: config.listen.clone(),
+                listen: self.listen.clone(),
                 source,
             })?
             .collect();
-        let Some(&first) = addrs.first() else {
+        if addrs.is_empty() {
             return Err(Error::Resolve {
-                listen: config.listen.clone(),
+                listen: self.listen.clone(),
                 source: std::io::Error::other("resolves to no address"),
             });
-        };
-        let auth = auth::Auth::new(config.token, &addrs).ok_or_else(|| Error::NeedsToken {
-            addr: config.listen.clone(),
-        })?;
-        let listener = TcpListener::bind(first)
-            .await
-            .map_err(|source| Error::Bind {
-                addr: first.to_string(),
-                source,
+        }
+        let auth =
+            auth::Auth::new(self.token.clone(), &addrs).ok_or_else(|| Error::NeedsToken {
+                addr: self.listen.clone(),
             })?;
-        let addr = listener.local_addr().map_err(|source| Error::Bind {
-            addr: first.to_string(),
-            source,
-        })?;
-        let origins = origin::Origins::new(&config.listen, addr, &config.allow_origins);
-        tracing::debug!("psd: pages allowed from {:?}", origins.list());
-        let hub = config.comms.hub.clone();
-        let comms = Comms::connect(config.comms).await?;
-        Ok(Psd {
-            hub,
-            origins,
-            limits: config.limits,
-            listener,
-            addr,
+        Ok(Checked {
+            settings: self,
+            addrs,
             auth,
-            comms,
         })
     }
+}
 
+/// The display as an app: the bus side ingests every frame into the state
+/// in the app's loop; the web server and one task per browser read it.
+#[derive(Debug)]
+pub struct Psd {
+    state: Arc<Mutex<state::State>>,
+    addr: SocketAddr,
+    token: String,
+    stop: watch::Sender<bool>,
+    server: JoinHandle<()>,
+    link_events: JoinHandle<()>,
+}
+
+impl Psd {
     pub fn local_addr(&self) -> SocketAddr {
         self.addr
     }
@@ -147,44 +144,113 @@ impl Psd {
                 std::net::Ipv6Addr::LOCALHOST.into()
             });
         }
-        format!("http://{shown}/?token={}", self.auth.token())
+        format!("http://{shown}/?token={}", self.token)
     }
+}
 
-    /// Serves until `shutdown` completes.
-    pub async fn run(self, shutdown: impl Future<Output = ()>) -> Result<(), Error> {
-        let state = Arc::new(Mutex::new(state::State::new(&self.hub)));
-        let (stop_tx, stop) = watch::channel(false);
-        let bus = tokio::spawn(bus::run(self.comms.clone(), state.clone(), stop.clone()));
-        let app = server::App {
-            state,
-            auth: self.auth,
-            comms: self.comms,
-            origins: self.origins,
-            stop: stop.clone(),
+impl oberon_app::App for Psd {
+    type Settings = Checked;
+
+    /// Binds the page's address, starts serving, and prints
+    /// `psd: open URL` on stdout as its first line (the launcher and the
+    /// tests read it).
+    async fn start(c: Checked, ctx: &mut Context) -> Result<Psd, AppError> {
+        let first = c.addrs[0];
+        let listener = TcpListener::bind(first)
+            .await
+            .map_err(|e| ctx.fail(format!("cannot listen on {first}: {e}")))?;
+        let addr = listener
+            .local_addr()
+            .map_err(|e| ctx.fail(format!("cannot listen on {first}: {e}")))?;
+        let origins = origin::Origins::new(&c.settings.listen, addr, &c.settings.allow_origins);
+        tracing::debug!("psd: pages allowed from {:?}", origins.list());
+        let state = Arc::new(Mutex::new(state::State::new(&c.settings.hub)));
+        lock(&state).link.connected = true;
+        let (stop, stopping) = watch::channel(false);
+        let token = c.auth.token().to_owned();
+        let web = server::App {
+            state: state.clone(),
+            auth: c.auth,
+            comms: ctx.comms().clone(),
+            origins,
+            stop: stopping.clone(),
             next_browser: Arc::new(AtomicU64::new(0)),
         };
-        let service = server::router(app).into_make_service_with_connect_info::<conn::Peer>();
-        let mut graceful = stop.clone();
-        let listener = conn::BoundedListener::new(self.listener, self.limits);
+        let service = server::router(web).into_make_service_with_connect_info::<conn::Peer>();
+        let mut graceful = stopping;
+        let listener = conn::BoundedListener::new(listener, c.settings.limits);
         let serve = axum::serve(listener, service)
             .with_graceful_shutdown(async move { bus::stopped(&mut graceful).await })
             .into_future();
-        tokio::pin!(serve);
-        tokio::pin!(shutdown);
-        let result = tokio::select! {
-            r = &mut serve => r,
-            _ = &mut shutdown => {
-                tracing::info!("psd: stopping");
-                let _ = stop_tx.send(true);
-                // Browsers are told to close; do not wait on one that hangs.
-                match tokio::time::timeout(Duration::from_secs(2), &mut serve).await {
-                    Ok(r) => r,
-                    Err(_) => Ok(()),
-                }
+        let events = ctx.events();
+        let server = tokio::spawn(async move {
+            if let Err(e) = serve.await {
+                let _ = events
+                    .send(Box::new(Event::ServeFailed(e.to_string())))
+                    .await;
             }
+        });
+        let link_events = bus::forward_link_events(ctx.comms(), ctx.events());
+        ctx.subscribe_raw("*");
+        // Handled once the subscription is in place.
+        let _ = ctx.events().try_send(Box::new(Event::Ready));
+        let psd = Psd {
+            state,
+            addr,
+            token,
+            stop,
+            server,
+            link_events,
         };
-        let _ = stop_tx.send(true);
-        let _ = bus.await;
-        result.map_err(Error::Serve)
+        let mut out = std::io::stdout().lock();
+        let _ = std::io::Write::write_fmt(&mut out, format_args!("psd: open {}\n", psd.url()));
+        let _ = std::io::Write::flush(&mut out);
+        Ok(psd)
+    }
+
+    async fn on_mail(&mut self, _ctx: &mut Context, mail: &Mail) -> Result<(), AppError> {
+        let msg = RawMessage {
+            frame: mail.frame().clone(),
+        };
+        lock(&self.state).ingest(&msg, Instant::now());
+        Ok(())
+    }
+
+    async fn on_event(
+        &mut self,
+        ctx: &mut Context,
+        event: Box<dyn Any + Send>,
+    ) -> Result<(), AppError> {
+        let Ok(event) = event.downcast::<Event>() else {
+            return Ok(());
+        };
+        match *event {
+            // The hub's window at once rather than within the second.
+            Event::Ready => ctx.comms().request_status(),
+            Event::Link(ev) => bus::link_event(&self.state, ctx.comms(), ev),
+            Event::ServeFailed(e) => return Err(ctx.fail(format!("the web server failed: {e}"))),
+        }
+        Ok(())
+    }
+
+    async fn on_stop(&mut self, _ctx: &mut Context) -> Result<(), AppError> {
+        tracing::info!("psd: stopping");
+        let _ = self.stop.send(true);
+        // Browsers are told to close; do not wait on one that hangs.
+        if tokio::time::timeout(CLOSE_WAIT, &mut self.server)
+            .await
+            .is_err()
+        {
+            self.server.abort();
+        }
+        self.link_events.abort();
+        Ok(())
+    }
+}
+
+impl Drop for Psd {
+    fn drop(&mut self) {
+        self.server.abort();
+        self.link_events.abort();
     }
 }

@@ -4,12 +4,13 @@
 //! pace (see `view`), so a slow browser never holds the bus up.
 
 use std::collections::BTreeMap;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use std::time::Instant;
 
 use oberon_client::RawMessage;
 use oberon_protocol::codec;
 use oberon_protocol::payloads::*;
+use oberon_protocol::units::wrap_pi;
 use oberon_protocol::Payload;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
@@ -26,6 +27,8 @@ const TRACK_MIN_DT: f64 = 0.1;
 pub const SONAR_CELLS: usize = 400;
 /// Range bins kept per ping (max-pooled down from the head's bins).
 pub const SONAR_BINS: usize = 256;
+/// Landmarks kept at most (a turn of the head sees a few).
+const SONAR_LANDMARKS: usize = 200;
 
 /// The time-history series, by the id the page uses.
 pub const SERIES: &[&str] = &[
@@ -114,8 +117,14 @@ pub struct Sonar {
     pub sweep: Option<f64>,
     /// (t, bearing, range) of principal returns.
     pub returns: Ring<[f64; 3]>,
-    /// (t, bearing, range, label or -1) of detected landmarks.
-    pub landmarks: Ring<[f64; 4]>,
+    /// (t, bearing, range, label or -1) of the landmarks of the latest
+    /// turn of the head. Drawn in the vehicle frame without motion
+    /// correction, so a landmark of the turn before would show its target
+    /// twice: the sweep removes a landmark when it comes round to its
+    /// bearing again, as it overwrites the image's rows.
+    pub landmarks: Vec<[f64; 4]>,
+    /// Bumped whenever `landmarks` changes.
+    pub landmarks_version: u64,
 }
 
 impl Sonar {
@@ -131,7 +140,38 @@ impl Sonar {
         row.bearing = wrap_pi(p.bearing);
         row.max_range = p.max_range;
         row.bins = pool_max(&p.bins, SONAR_BINS);
-        self.sweep = Some(row.bearing);
+        let bearing = row.bearing;
+        if let Some(from) = self.sweep {
+            self.sweep_past(from, bearing);
+        }
+        self.sweep = Some(bearing);
+    }
+
+    /// The head moved from bearing `from` to `to` (the shorter way round):
+    /// landmarks in that arc are the previous turn's.
+    fn sweep_past(&mut self, from: f64, to: f64) {
+        let arc = wrap_pi(to - from);
+        let before = self.landmarks.len();
+        self.landmarks.retain(|l| {
+            let off = wrap_pi(l[1] - from);
+            let swept = if arc >= 0.0 {
+                off > 0.0 && off <= arc
+            } else {
+                off < 0.0 && off >= arc
+            };
+            !swept
+        });
+        if self.landmarks.len() != before {
+            self.landmarks_version += 1;
+        }
+    }
+
+    fn landmark(&mut self, mark: [f64; 4]) {
+        if self.landmarks.len() >= SONAR_LANDMARKS {
+            self.landmarks.remove(0);
+        }
+        self.landmarks.push(mark);
+        self.landmarks_version += 1;
     }
 }
 
@@ -233,7 +273,8 @@ impl State {
                 seq: 0,
                 sweep: None,
                 returns: Ring::new(600),
-                landmarks: Ring::new(200),
+                landmarks: Vec::new(),
+                landmarks_version: 0,
             },
             hub: Latest::default(),
             events: Ring::new(200),
@@ -343,9 +384,7 @@ impl State {
             "LANDMARK_OBS" => decode::<LandmarkObs>(h.schema, payload).map(|v| {
                 if v.bearing.is_finite() && v.range.is_finite() {
                     let label = v.label.map_or(-1.0, f64::from);
-                    self.sonar
-                        .landmarks
-                        .push([t, wrap_pi(v.bearing), v.range, label]);
+                    self.sonar.landmark([t, wrap_pi(v.bearing), v.range, label]);
                 }
             }),
             "MAP_RELATIVE" => {
@@ -437,16 +476,6 @@ pub fn deg(rad: f64) -> f64 {
     wrap_pi(rad).to_degrees()
 }
 
-/// An angle in (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -460,6 +489,8 @@ mod tests {
         assert_eq!(pooled.iter().copied().max(), Some(200));
         assert_eq!(pool_max(&[1, 2, 3], 256), vec![1, 2, 3]);
     }
+
+    use std::f64::consts::PI;
 
     #[test]
     fn angles_wrap() {
@@ -484,5 +515,50 @@ mod tests {
         assert_eq!(s.points.len(), 1, "older than the window is dropped");
         s.push(1001.0, f64::NAN);
         assert_eq!(s.points.len(), 1);
+    }
+
+    /// Two turns of a head stepping anticlockwise past two targets, each
+    /// landmark published a few pings after the head passed it.
+    #[test]
+    fn the_sonar_view_holds_one_turn_of_landmarks() {
+        let mut sonar = State::new("hub").sonar;
+        let step = 0.9f64.to_radians();
+        let targets = [1.0, -2.0];
+        let mut seen_at_most = 0;
+        for turn in 0..2 {
+            // The vehicle moved between turns: the same target, elsewhere.
+            let shift = 0.05 * turn as f64;
+            let mut published = [false; 2];
+            for k in 0..400 {
+                let bearing = wrap_pi(k as f64 * step);
+                sonar.ping(&SonarPing {
+                    bearing,
+                    max_range: 20.0,
+                    bins: vec![1],
+                });
+                for (i, &b) in targets.iter().enumerate() {
+                    let at = wrap_pi(b + shift);
+                    if !published[i] && wrap_pi(bearing - at) > 5.0 * step {
+                        published[i] = true;
+                        sonar.landmark([turn as f64, at, 5.0 - shift, i as f64]);
+                    }
+                }
+                for label in [0.0, 1.0] {
+                    let n = sonar.landmarks.iter().filter(|l| l[3] == label).count();
+                    assert!(
+                        n <= 1,
+                        "turn {turn} ping {k}: target {label} drawn {n} times"
+                    );
+                }
+                seen_at_most = seen_at_most.max(sonar.landmarks.len());
+            }
+        }
+        assert_eq!(seen_at_most, 2, "both targets were shown");
+        assert_eq!(sonar.landmarks.len(), 2);
+        assert!(
+            sonar.landmarks.iter().all(|l| l[0] == 1.0),
+            "only the second turn's: {:?}",
+            sonar.landmarks
+        );
     }
 }

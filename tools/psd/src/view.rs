@@ -133,22 +133,24 @@ pub fn update(state: &mut State, c: &mut Cursors, now: Instant) -> String {
         .map(|p| [ms(p[0]), short(p[1]), short(p[2])])
         .collect();
     c.returns = sonar.returns.next_seq();
-    let landmarks: Vec<[f64; 4]> = sonar
-        .landmarks
-        .since(c.landmarks)
-        .map(|p| [ms(p[0]), short(p[1]), short(p[2]), p[3]])
-        .collect();
-    c.landmarks = sonar.landmarks.next_seq();
-    out.insert(
-        "sonar".into(),
-        json!({
-            "cells": SONAR_CELLS,
-            "sweep": sonar.sweep,
-            "rows": rows,
-            "returns": returns,
-            "landmarks": landmarks,
-        }),
-    );
+    let mut so = json!({
+        "cells": SONAR_CELLS,
+        "sweep": sonar.sweep,
+        "rows": rows,
+        "returns": returns,
+    });
+    // The landmarks to draw, whole, when they changed: those of the
+    // latest turn of the head (see `state::Sonar`).
+    if c.landmarks != sonar.landmarks_version {
+        c.landmarks = sonar.landmarks_version;
+        let landmarks: Vec<[f64; 4]> = sonar
+            .landmarks
+            .iter()
+            .map(|p| [ms(p[0]), short(p[1]), short(p[2]), p[3]])
+            .collect();
+        so["landmarks"] = json!(landmarks);
+    }
+    out.insert("sonar".into(), so);
 
     let events: Vec<&Value> = state.events.since(c.events).collect();
     if !events.is_empty() {

@@ -13,22 +13,29 @@
 //! Undecodable stretches are skipped, resynchronising on the next header,
 //! and logged with their offsets. At the end of the file the landmarks still
 //! held are published and the back end ends, or starts the file again.
+//!
+//! The player runs as the app's own task; each ping goes into the app's
+//! loop as an event, where it is processed and published.
 
-use std::future::Future;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Duration;
 
+use oberon_app::Clock;
+use oberon_protocol::units::wrap_pi;
 use tokio::io::AsyncReadExt;
+use tokio::task::JoinHandle;
 use tokio::time::Instant;
 
-use super::output::PingOutput;
-use crate::angle::{wrap_2pi, wrap_pi};
+use super::event::{AppGone, DeviceEvent, Events};
+use crate::angle::wrap_2pi;
 use crate::capture::Protocol;
+use crate::config::ScanConfig;
 use crate::decoder::{Decoder, Framer, Item};
 use crate::imagenex::{self, Imagenex881Framer};
 use crate::packet::Packet;
 use crate::seanet::{self, Body, SeaNetFramer};
-use crate::setup::{Config, Error, FilePlayback};
+use crate::setup::{Error, FilePlayback};
 
 /// Longest pause between two pings, recorded or from a very low `rate`
 /// (a capture that spans a gap, or midnight, should not stall playback).
@@ -64,7 +71,7 @@ impl Recorded for imagenex::Frame {
 
 struct Pacer {
     rate: Option<f64>,
-    time_scale: f64,
+    clock: Arc<dyn Clock>,
     scan_period_s: f64,
     /// The mission's step, radians: the gap before the first ping.
     default_step: f64,
@@ -102,7 +109,8 @@ impl Pacer {
     }
 
     async fn wait(&mut self, bearing: f64) {
-        let gap = self.gap_s(bearing) / self.time_scale.max(1e-6);
+        let gap_s = self.gap_s(bearing);
+        let gap = self.clock.wall(gap_s).as_secs_f64();
         let now = Instant::now();
         let at = match self.next {
             // Keep to the schedule, but do not rush to catch up after a stall.
@@ -121,8 +129,8 @@ async fn play<F>(
     framer: F,
     path: &Path,
     pacer: &mut Pacer,
-    out: &mut PingOutput,
-) -> Result<(u64, u64), Error>
+    events: &Events,
+) -> Result<(u64, u64), Stop>
 where
     F: Framer,
     F::Frame: Recorded,
@@ -152,8 +160,13 @@ where
                     }
                     let bearing = wrap_2pi(deg.to_radians());
                     pacer.wait(bearing).await;
-                    let heading = out.heading_or_unknown();
-                    out.ping(bearing, range, &p.bins, heading, |_| None).await?;
+                    events
+                        .send(DeviceEvent::Ping {
+                            bearing,
+                            max_range_m: range,
+                            bins: p.bins,
+                        })
+                        .await?;
                     pings += 1;
                 }
                 Item::Undecodable(u) => {
@@ -181,14 +194,33 @@ where
     }
 }
 
-/// Play `path` until its end (or forever with `repeat`), or `shutdown`.
-pub async fn run(
-    config: &Config,
-    path: &Path,
-    playback: &FilePlayback,
-    out: &mut PingOutput,
-    shutdown: impl Future<Output = ()>,
-) -> Result<(), Error> {
+/// How playing ends early: the file failed, or the app is gone.
+enum Stop {
+    Failed(Error),
+    AppGone,
+}
+
+impl From<Error> for Stop {
+    fn from(e: Error) -> Stop {
+        Stop::Failed(e)
+    }
+}
+
+impl From<AppGone> for Stop {
+    fn from(_: AppGone) -> Stop {
+        Stop::AppGone
+    }
+}
+
+/// Checks the playback settings and starts playing `path`: until its end
+/// (or forever with `repeat`), each ping an event, a flush at each end.
+pub fn spawn(
+    scan: &ScanConfig,
+    clock: Arc<dyn Clock>,
+    path: PathBuf,
+    playback: FilePlayback,
+    events: Events,
+) -> Result<JoinHandle<()>, Error> {
     if let Some(r) = playback.rate {
         if !(r.is_finite() && r > 0.0) {
             return Err(Error::File {
@@ -197,41 +229,49 @@ pub async fn run(
             });
         }
     }
-    let mut pacer = Pacer {
+    let pacer = Pacer {
         rate: playback.rate,
-        time_scale: config.time_scale,
-        scan_period_s: config.sonar.scan.scan_period_s,
-        default_step: config.sonar.scan.step_deg.to_radians(),
+        clock,
+        scan_period_s: scan.scan_period_s,
+        default_step: scan.step_deg.to_radians(),
         next: None,
         last_bearing: None,
         last_host_ms: None,
         host_ms: None,
     };
+    Ok(tokio::spawn(async move {
+        match run(&path, &playback, pacer, &events).await {
+            Ok(()) => events.finish(Ok(())).await,
+            Err(Stop::Failed(e)) => events.finish(Err(e)).await,
+            Err(Stop::AppGone) => {}
+        }
+    }))
+}
+
+async fn run(
+    path: &Path,
+    playback: &FilePlayback,
+    mut pacer: Pacer,
+    events: &Events,
+) -> Result<(), Stop> {
     tracing::info!(file = %path.display(), protocol = %playback.protocol, "sonar (file back end) playing");
-    tokio::pin!(shutdown);
     loop {
-        let played = async {
-            match playback.protocol {
-                Protocol::SeaNet => play(SeaNetFramer::default(), path, &mut pacer, out).await,
-                Protocol::Imagenex881 => {
-                    play(Imagenex881Framer::default(), path, &mut pacer, out).await
-                }
+        let (pings, skipped) = match playback.protocol {
+            Protocol::SeaNet => play(SeaNetFramer::default(), path, &mut pacer, events).await?,
+            Protocol::Imagenex881 => {
+                play(Imagenex881Framer::default(), path, &mut pacer, events).await?
             }
         };
-        let (pings, skipped) = tokio::select! {
-            _ = &mut shutdown => return Ok(()),
-            r = played => r?,
-        };
         tracing::info!(file = %path.display(), pings, skipped_bytes = skipped, "end of capture");
-        out.flush(|_| None).await?;
+        events.send(DeviceEvent::Flush).await?;
         if !playback.repeat {
             return Ok(());
         }
         if pings == 0 {
-            return Err(Error::File {
+            return Err(Stop::Failed(Error::File {
                 path: path.display().to_string(),
                 reason: format!("no {} pings in the capture to repeat", playback.protocol),
-            });
+            }));
         }
         // A new pass: the head "jumps" back to the first bearing.
         pacer.last_bearing = None;

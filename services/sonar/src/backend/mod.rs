@@ -3,6 +3,7 @@
 //! the codecs, the processing and the ping synthesis it drives are the
 //! crate's pure modules.
 //!
+//! - `event`: what the serial and file tasks send into the app's loop.
 //! - `output`: the one path every ping takes: SONAR_PING, then the
 //!   processing (principal returns, landmarks) and PRINCIPAL_RETURN /
 //!   LANDMARK_OBS; shared by all back ends.
@@ -13,6 +14,7 @@
 //!   pseudo-terminal or device, for tests and bench work.
 //! - `tty`: raw serial lines and pseudo-terminals (rustix, no unsafe).
 
+pub mod event;
 pub mod fake_head;
 pub mod file;
 pub mod output;
@@ -21,6 +23,8 @@ pub mod sim;
 pub mod tty;
 
 pub use crate::setup::FilePlayback;
+pub use event::{DeviceEvent, Events};
 pub use fake_head::{FakeHeadConfig, Faults};
 pub use output::PingOutput;
+pub use sim::SimHead;
 pub use tty::Tty;

@@ -6,11 +6,9 @@
 
 use std::f64::consts::PI;
 
-use oberon_client::{Comms, Options};
+use oberon_app::{AppError, Context};
 use oberon_protocol::now_ns;
-use oberon_protocol::payloads::{self, HEADING, LANDMARK_OBS, PRINCIPAL_RETURN, SONAR_PING};
-use tokio::sync::watch;
-use tokio::task::JoinHandle;
+use oberon_protocol::payloads::{self, LANDMARK_OBS, PRINCIPAL_RETURN, SONAR_PING};
 
 use crate::config::ProcessingConfig;
 use crate::landmarks::LandmarkObs;
@@ -20,58 +18,39 @@ use crate::setup::Error;
 /// A heading nobody has measured: 0 with a sigma of pi (anything).
 pub const UNKNOWN_HEADING: (f64, f64) = (0.0, PI);
 
-/// The bus side and the processing of one sonar.
+/// The processing of one sonar and the latest HEADING it stamps on its
+/// observations (the sampler's estimate, as on the real vehicle).
 #[derive(Debug)]
 pub struct PingOutput {
-    comms: Comms,
     processor: SonarProcessor,
-    heading: watch::Receiver<Option<(f64, f64)>>,
-    heading_task: JoinHandle<()>,
+    heading: Option<(f64, f64)>,
     found: Vec<LandmarkObs>,
     warned_no_heading: bool,
 }
 
 impl PingOutput {
-    /// Join the bus and follow HEADING (the sampler's estimate, stamped on
-    /// each observation as on the real vehicle).
-    pub async fn connect(options: Options, processing: &ProcessingConfig) -> Result<Self, Error> {
-        let processor = SonarProcessor::new(processing)?;
-        let comms = Comms::connect(options).await?;
-        let mut headings = comms.subscribe(&HEADING);
-        headings.ready().await;
-        let (tx, rx) = watch::channel(None);
-        let heading_task = tokio::spawn(async move {
-            while let Some(m) = headings.recv().await {
-                match m {
-                    Ok(m) => {
-                        tx.send_replace(Some((m.value.heading, m.value.sigma)));
-                    }
-                    Err(e) => tracing::warn!("ignoring HEADING: {e}"),
-                }
-            }
-        });
+    pub fn new(processing: &ProcessingConfig) -> Result<Self, Error> {
         Ok(Self {
-            comms,
-            processor,
-            heading: rx,
-            heading_task,
+            processor: SonarProcessor::new(processing)?,
+            heading: None,
             found: Vec::new(),
             warned_no_heading: false,
         })
     }
 
-    pub fn comms(&self) -> &Comms {
-        &self.comms
+    /// A HEADING arrived: (heading, sigma).
+    pub fn set_heading(&mut self, heading: f64, sigma: f64) {
+        self.heading = Some((heading, sigma));
     }
 
     /// The latest HEADING (heading, sigma), if one has arrived.
     pub fn heading(&self) -> Option<(f64, f64)> {
-        *self.heading.borrow()
+        self.heading
     }
 
     /// The latest HEADING, or [`UNKNOWN_HEADING`] (said once in the log).
     pub fn heading_or_unknown(&mut self) -> (f64, f64) {
-        match self.heading() {
+        match self.heading {
             Some(h) => h,
             None => {
                 if !self.warned_no_heading {
@@ -91,23 +70,23 @@ impl PingOutput {
     /// the true target of an observation (only a simulation can).
     pub async fn ping(
         &mut self,
+        ctx: &Context,
         bearing: f64,
         max_range_m: f64,
         bins: &[u8],
         heading: (f64, f64),
         label: impl FnMut(&LandmarkObs) -> Option<u32>,
-    ) -> Result<(), Error> {
+    ) -> Result<(), AppError> {
         let stamp_ns = now_ns();
-        self.comms
-            .publish(
-                &SONAR_PING,
-                &payloads::SonarPing {
-                    bearing,
-                    max_range: max_range_m,
-                    bins: bins.to_vec(),
-                },
-            )
-            .await?;
+        ctx.publish(
+            &SONAR_PING,
+            &payloads::SonarPing {
+                bearing,
+                max_range: max_range_m,
+                bins: bins.to_vec(),
+            },
+        )
+        .await?;
         let ping = Ping {
             stamp_ns,
             bearing,
@@ -119,17 +98,16 @@ impl PingOutput {
         let mut found = std::mem::take(&mut self.found);
         let principal = self.processor.process(&ping, |obs| found.push(obs));
         if let Some(p) = principal {
-            self.comms
-                .publish(
-                    &PRINCIPAL_RETURN,
-                    &payloads::PrincipalReturn {
-                        bearing,
-                        range: p.range_m,
-                    },
-                )
-                .await?;
+            ctx.publish(
+                &PRINCIPAL_RETURN,
+                &payloads::PrincipalReturn {
+                    bearing,
+                    range: p.range_m,
+                },
+            )
+            .await?;
         }
-        let result = self.publish_found(&mut found, label).await;
+        let result = publish_found(ctx, &mut found, label).await;
         self.found = found;
         result
     }
@@ -137,39 +115,34 @@ impl PingOutput {
     /// End of data: publish the landmarks still held for clustering.
     pub async fn flush(
         &mut self,
+        ctx: &Context,
         label: impl FnMut(&LandmarkObs) -> Option<u32>,
-    ) -> Result<(), Error> {
+    ) -> Result<(), AppError> {
         let mut found = std::mem::take(&mut self.found);
         self.processor.flush(|obs| found.push(obs));
-        let result = self.publish_found(&mut found, label).await;
+        let result = publish_found(ctx, &mut found, label).await;
         self.found = found;
         result
     }
+}
 
-    async fn publish_found(
-        &self,
-        found: &mut Vec<LandmarkObs>,
-        mut label: impl FnMut(&LandmarkObs) -> Option<u32>,
-    ) -> Result<(), Error> {
-        for obs in found.drain(..) {
-            let message = payloads::LandmarkObs {
-                range: obs.range_m,
-                bearing: obs.bearing,
-                sigma_range: obs.sigma_range_m,
-                sigma_bearing: obs.sigma_bearing,
-                heading: obs.heading,
-                sigma_heading: obs.sigma_heading,
-                label: label(&obs),
-                stamp: obs.stamp_ns,
-            };
-            self.comms.publish(&LANDMARK_OBS, &message).await?;
-        }
-        Ok(())
+async fn publish_found(
+    ctx: &Context,
+    found: &mut Vec<LandmarkObs>,
+    mut label: impl FnMut(&LandmarkObs) -> Option<u32>,
+) -> Result<(), AppError> {
+    for obs in found.drain(..) {
+        let message = payloads::LandmarkObs {
+            range: obs.range_m,
+            bearing: obs.bearing,
+            sigma_range: obs.sigma_range_m,
+            sigma_bearing: obs.sigma_bearing,
+            heading: obs.heading,
+            sigma_heading: obs.sigma_heading,
+            label: label(&obs),
+            stamp: obs.stamp_ns,
+        };
+        ctx.publish(&LANDMARK_OBS, &message).await?;
     }
-
-    /// Leave the bus once everything sent has been handled.
-    pub async fn close(self) {
-        self.heading_task.abort();
-        self.comms.close().await;
-    }
+    Ok(())
 }

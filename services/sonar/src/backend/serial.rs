@@ -16,20 +16,23 @@
 //! names the device and the request. Garbage on the line is skipped by the
 //! resynchronising decoder (logged with its length), and a device that goes
 //! away (EOF, EIO) is an error naming it. Nothing from the line can panic.
+//!
+//! The host runs as the app's own task: each mtHeadData goes into the
+//! app's loop as a ping event, where it is processed and published.
 
-use std::future::Future;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
+use tokio::task::JoinHandle;
 use tokio::time::Instant;
 
-use super::output::PingOutput;
+use super::event::{AppGone, DeviceEvent, Events};
 use super::tty::Tty;
 use crate::angle::wrap_2pi;
-use crate::config::SerialConfig;
+use crate::config::{SerialConfig, SonarConfig};
 use crate::decoder::{Decoder, Item};
 use crate::head_command::{head_info, HeadCommand};
 use crate::seanet::{self, Body, Message, SeaNetFramer};
-use crate::setup::{Config, Error};
+use crate::setup::Error;
 
 /// Milliseconds since midnight UTC, the time mtSendData carries.
 fn time_of_day_ms() -> u32 {
@@ -159,20 +162,21 @@ fn name(msg_id: u8) -> String {
         .unwrap_or_else(|| format!("mt#{msg_id}"))
 }
 
-/// Run the host until `shutdown`, the head stops answering, or the device goes.
-pub async fn run(
-    config: &Config,
+/// Opens the line and starts the host on it; the set-up and every ping
+/// after it arrive as events. Bad settings and a device that cannot be
+/// opened are errors at once.
+pub fn spawn(
+    sonar: &SonarConfig,
     device: &str,
     baud: u32,
-    out: &mut PingOutput,
-    shutdown: impl Future<Output = ()>,
-) -> Result<(), Error> {
-    let mut cfg = config.sonar.serial.clone();
+    events: Events,
+) -> Result<JoinHandle<()>, Error> {
+    let mut cfg = sonar.serial.clone();
     cfg.baud = baud;
     cfg.validate()?;
-    let command = HeadCommand::for_scan(&config.sonar.scan)?;
+    let command = HeadCommand::for_scan(&sonar.scan)?;
     let tty = Tty::open(device, baud).map_err(|e| device_error(device, e))?;
-    let mut host = Host {
+    let host = Host {
         tty,
         device: device.to_owned(),
         decoder: Decoder::new(SeaNetFramer::default()),
@@ -180,64 +184,101 @@ pub async fn run(
         cfg,
         skipped_bytes: 0,
     };
-    let (me, node) = (host.cfg.host_node, host.cfg.node);
-    tokio::pin!(shutdown);
-    let setup = async {
-        if host.cfg.reboot {
-            host.exchange(
-                &Message::command(me, node, seanet::id::REBOOT),
-                "mtAlive",
-                |m| m.id() == seanet::id::ALIVE,
-            )
-            .await?;
+    let (range, bins) = (sonar.scan.max_range_m, sonar.scan.bins);
+    Ok(tokio::spawn(async move {
+        let result = run(host, command, range, bins, &events).await;
+        match result {
+            Ok(()) => {}
+            Err(Stop::Failed(e)) => events.finish(Err(e)).await,
+            Err(Stop::AppGone) => {}
         }
+    }))
+}
+
+/// How the host loop ends: the head or line failed, or the app is gone.
+enum Stop {
+    Failed(Error),
+    AppGone,
+}
+
+impl From<Error> for Stop {
+    fn from(e: Error) -> Stop {
+        Stop::Failed(e)
+    }
+}
+
+impl From<AppGone> for Stop {
+    fn from(_: AppGone) -> Stop {
+        Stop::AppGone
+    }
+}
+
+/// Sets the head up, then asks for ping after ping until the head stops
+/// answering or the device goes.
+async fn run(
+    mut host: Host,
+    command: HeadCommand,
+    range: f64,
+    bins: usize,
+    events: &Events,
+) -> Result<(), Stop> {
+    let (me, node) = (host.cfg.host_node, host.cfg.node);
+    if host.cfg.reboot {
         host.exchange(
-            &Message::command(me, node, seanet::id::SEND_VERSION),
-            "mtVersionData",
-            |m| m.id() == seanet::id::VERSION_DATA,
+            &Message::command(me, node, seanet::id::REBOOT),
+            "mtAlive",
+            |m| m.id() == seanet::id::ALIVE,
         )
         .await?;
-        // A head that took the parameters stops saying it has none.
-        host.exchange(
-            &command.to_message(me, node),
-            "mtAlive with parameters",
-            |m| matches!(&m.body, Body::Alive(a) if a.head_info & head_info::NO_PARAMS == 0),
-        )
-        .await
-    };
-    tokio::select! {
-        _ = &mut shutdown => return Ok(()),
-        r = setup => { r?; }
     }
+    host.exchange(
+        &Message::command(me, node, seanet::id::SEND_VERSION),
+        "mtVersionData",
+        |m| m.id() == seanet::id::VERSION_DATA,
+    )
+    .await?;
+    // A head that took the parameters stops saying it has none.
+    host.exchange(
+        &command.to_message(me, node),
+        "mtAlive with parameters",
+        |m| matches!(&m.body, Body::Alive(a) if a.head_info & head_info::NO_PARAMS == 0),
+    )
+    .await?;
     tracing::info!(
-        device,
-        baud,
-        range = config.sonar.scan.max_range_m,
-        bins = config.sonar.scan.bins,
+        device = %host.device,
+        baud = host.cfg.baud,
+        range,
+        bins,
         step_units = command.step,
         "sonar (serial back end): SeaNet head set up, scanning"
     );
     loop {
         let request = Message::send_data(me, node, time_of_day_ms());
-        let reply = tokio::select! {
-            _ = &mut shutdown => break,
-            r = host.exchange(&request, "mtHeadData", |m| m.id() == seanet::id::HEAD_DATA) => r?,
+        let reply = host
+            .exchange(&request, "mtHeadData", |m| m.id() == seanet::id::HEAD_DATA)
+            .await;
+        let reply = match reply {
+            Ok(r) => r,
+            Err(e) => {
+                if host.skipped_bytes > 0 {
+                    tracing::info!(
+                        device = %host.device,
+                        "skipped {} undecodable bytes in all",
+                        host.skipped_bytes
+                    );
+                }
+                return Err(e.into());
+            }
         };
         let Body::HeadData(h) = &reply.body else {
             continue;
         };
-        let bins = h.bins();
-        let bearing = wrap_2pi(h.bearing_deg().to_radians());
-        let heading = out.heading_or_unknown();
-        out.ping(bearing, h.range_m(), &bins, heading, |_| None)
+        events
+            .send(DeviceEvent::Ping {
+                bearing: wrap_2pi(h.bearing_deg().to_radians()),
+                max_range_m: h.range_m(),
+                bins: h.bins(),
+            })
             .await?;
     }
-    if host.skipped_bytes > 0 {
-        tracing::info!(
-            device,
-            "skipped {} undecodable bytes in all",
-            host.skipped_bytes
-        );
-    }
-    out.flush(|_| None).await
 }

@@ -1,15 +1,14 @@
 //! The `sim` back end: pings synthesised (`synth`) from SIM_WORLD and
-//! SIM_TRUTH as the head turns, at the head's ping rate.
+//! SIM_TRUTH as the head turns, one per tick of the head's ping interval
+//! (mission time).
 
-use std::future::Future;
-use std::time::Duration;
-
+use oberon_app::{AppError, Context, Mail};
 use oberon_protocol::payloads::{self, SIM_TRUTH, SIM_WORLD};
-use tokio::time::MissedTickBehavior;
 
 use super::output::PingOutput;
+use crate::config::{ScanConfig, SynthConfig};
 use crate::scan::ScanHead;
-use crate::setup::{Config, Error};
+use crate::setup::Error;
 use crate::synth::{synth_ping, Pose, SplitMix64, Target, World};
 
 fn world_of(w: &payloads::SimWorld) -> World {
@@ -39,66 +38,103 @@ pub(crate) fn label_of(world: &World, point: (f64, f64), radius: f64) -> Option<
         .map(|(id, _)| id)
 }
 
+/// The simulated head: the latest world and pose, and where it points.
 /// Pings wait for the first SIM_WORLD and SIM_TRUTH. Without a HEADING the
 /// observations carry the true heading (with sigma 0).
-pub async fn run(
-    config: &Config,
-    seed: u64,
+#[derive(Debug)]
+pub struct SimHead {
+    head: ScanHead,
+    scan: ScanConfig,
+    synth: SynthConfig,
     label_radius_m: f64,
-    out: &mut PingOutput,
-    shutdown: impl Future<Output = ()>,
-) -> Result<(), Error> {
-    let scan = &config.sonar.scan;
-    let mut head = ScanHead::new(scan)?;
-    let mut worlds = out.comms().subscribe(&SIM_WORLD);
-    let mut truths = out.comms().subscribe(&SIM_TRUTH);
-    worlds.ready().await;
-    truths.ready().await;
-    let mut world: Option<World> = None;
-    let mut pose: Option<Pose> = None;
-    let mut rng = SplitMix64::new(seed);
-    let mut bins = vec![0u8; scan.bins];
-    let period = head.ping_interval_s() / config.time_scale.max(1e-6);
-    let mut ticks = tokio::time::interval(Duration::from_secs_f64(period));
-    ticks.set_missed_tick_behavior(MissedTickBehavior::Skip);
-    tracing::info!(
-        bins = scan.bins,
-        range = scan.max_range_m,
-        period_s = scan.scan_period_s,
-        "sonar (sim back end) running"
-    );
-    tokio::pin!(shutdown);
-    loop {
-        tokio::select! {
-            _ = &mut shutdown => break,
-            m = worlds.recv() => match m {
-                Some(Ok(m)) => world = Some(world_of(&m.value)),
-                Some(Err(e)) => tracing::warn!("ignoring SIM_WORLD: {e}"),
-                None => break,
-            },
-            m = truths.recv() => match m {
-                Some(Ok(m)) => pose = Some(Pose { x: m.value.x, y: m.value.y, psi: m.value.psi }),
-                Some(Err(e)) => tracing::warn!("ignoring SIM_TRUTH: {e}"),
-                None => break,
-            },
-            _ = ticks.tick() => {
-                let (Some(world), Some(pose)) = (&world, pose) else { continue };
-                let bearing = head.bearing();
-                synth_ping(world, &pose, bearing, scan.max_range_m, &config.sonar.synth, &mut rng, &mut bins);
-                let heading = out.heading().unwrap_or((pose.psi, 0.0));
-                // The label comes from the truth (true pose and heading),
-                // as only a simulation can give it.
-                let label = |obs: &crate::landmarks::LandmarkObs| {
-                    let a = pose.psi + obs.bearing;
-                    let at_true = (pose.x + obs.range_m * a.cos(), pose.y + obs.range_m * a.sin());
-                    (label_radius_m > 0.0).then(|| label_of(world, at_true, label_radius_m)).flatten()
-                };
-                out.ping(bearing, scan.max_range_m, &bins, heading, label).await?;
-                head.advance();
-            }
+    world: Option<World>,
+    pose: Option<Pose>,
+    rng: SplitMix64,
+    bins: Vec<u8>,
+}
+
+impl SimHead {
+    /// Subscribes to the world and the truth.
+    pub fn start(
+        ctx: &mut Context,
+        scan: &ScanConfig,
+        synth: &SynthConfig,
+        seed: u64,
+        label_radius_m: f64,
+    ) -> Result<Self, Error> {
+        let head = ScanHead::new(scan)?;
+        ctx.subscribe(&SIM_WORLD);
+        ctx.subscribe(&SIM_TRUTH);
+        tracing::info!(
+            bins = scan.bins,
+            range = scan.max_range_m,
+            period_s = scan.scan_period_s,
+            "sonar (sim back end) running"
+        );
+        Ok(Self {
+            head,
+            scan: scan.clone(),
+            synth: synth.clone(),
+            label_radius_m,
+            world: None,
+            pose: None,
+            rng: SplitMix64::new(seed),
+            bins: vec![0u8; scan.bins],
+        })
+    }
+
+    /// Mission seconds between pings.
+    pub fn ping_interval_s(&self) -> f64 {
+        self.head.ping_interval_s()
+    }
+
+    pub fn mail(&mut self, mail: &Mail) {
+        if let Some(w) = mail.get(&SIM_WORLD) {
+            self.world = Some(world_of(w));
+        } else if let Some(t) = mail.get(&SIM_TRUTH) {
+            self.pose = Some(Pose {
+                x: t.x,
+                y: t.y,
+                psi: t.psi,
+            });
         }
     }
-    Ok(())
+
+    /// One ping at the head's bearing, then the head steps on.
+    pub async fn ping(&mut self, ctx: &Context, out: &mut PingOutput) -> Result<(), AppError> {
+        let (Some(world), Some(pose)) = (&self.world, self.pose) else {
+            return Ok(());
+        };
+        let bearing = self.head.bearing();
+        let range = self.scan.max_range_m;
+        synth_ping(
+            world,
+            &pose,
+            bearing,
+            range,
+            &self.synth,
+            &mut self.rng,
+            &mut self.bins,
+        );
+        let heading = out.heading().unwrap_or((pose.psi, 0.0));
+        let radius = self.label_radius_m;
+        // The label comes from the truth (true pose and heading), as only
+        // a simulation can give it.
+        let label = |obs: &crate::landmarks::LandmarkObs| {
+            let a = pose.psi + obs.bearing;
+            let at_true = (
+                pose.x + obs.range_m * a.cos(),
+                pose.y + obs.range_m * a.sin(),
+            );
+            (radius > 0.0)
+                .then(|| label_of(world, at_true, radius))
+                .flatten()
+        };
+        out.ping(ctx, bearing, range, &self.bins, heading, label)
+            .await?;
+        self.head.advance();
+        Ok(())
+    }
 }
 
 #[cfg(test)]

@@ -26,7 +26,7 @@ use std::time::Duration;
 use anyhow::Context;
 use clap::Args;
 
-pub use process_args::{run_builtin, VehicleArgs};
+pub use process_args::{run_builtin, try_run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct LaunchArgs {

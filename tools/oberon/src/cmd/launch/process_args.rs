@@ -17,13 +17,25 @@ pub fn run_builtin<A: App>(
     default_name: &str,
     settings: impl FnOnce(&Mission) -> A::Settings,
 ) -> anyhow::Result<()> {
+    try_run_builtin::<A>(args, default_name, |m| Ok(settings(m)))
+}
+
+/// As [`run_builtin`], for settings that also come from the process's own
+/// flags and can be wrong: their error ends the process before it joins
+/// the hub.
+pub fn try_run_builtin<A: App>(
+    args: &VehicleArgs,
+    default_name: &str,
+    settings: impl FnOnce(&Mission) -> anyhow::Result<A::Settings>,
+) -> anyhow::Result<()> {
     let name = args.name_or(default_name);
     let _log = crate::logging::init(&name);
     let mission = mission::load(args.mission.as_deref())?;
+    let settings = settings(&mission)?;
     let setup = Setup::new(args.client.options(&name)?, mission.info.time_scale);
     crate::runtime::block_on(oberon_app::run::<A>(
         setup,
-        settings(&mission),
+        settings,
         crate::runtime::shutdown_signal(),
     ))??;
     Ok(())

@@ -10,11 +10,9 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use oberon_sonar::backend::FilePlayback;
-use oberon_sonar::process::Backend;
-use oberon_sonar::Protocol;
+use oberon_sonar::{Backend, FilePlayback, Protocol, Settings, SonarConfig};
 
-use super::launch::VehicleArgs;
+use super::launch::{try_run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -70,10 +68,17 @@ pub fn run(args: SonarArgs) -> anyhow::Result<()> {
         Some(SonarAction::FakeHead(f)) => return fake_head::run(f),
         None => {}
     }
-    let name = args.common.name_or("sonar");
-    let _log = crate::logging::init(&name);
-    let mission = super::launch::mission::load(args.common.mission.as_deref())?;
-    let backend = match args.backend.as_str() {
+    try_run_builtin::<oberon_sonar::Sonar>(&args.common, "sonar", |mission| {
+        Ok(Settings {
+            backend: backend(&args, &mission.sonar)?,
+            sonar: mission.sonar.clone(),
+        })
+    })
+}
+
+/// The back end the flags name, with the mission's defaults.
+fn backend(args: &SonarArgs, sonar: &SonarConfig) -> anyhow::Result<Backend> {
+    Ok(match args.backend.as_str() {
         "sim" => Backend::Sim {
             seed: args.seed,
             label_radius_m: args.label_radius,
@@ -82,14 +87,14 @@ pub fn run(args: SonarArgs) -> anyhow::Result<()> {
             let device = args
                 .device
                 .clone()
-                .unwrap_or_else(|| mission.sonar.serial.device.clone());
+                .unwrap_or_else(|| sonar.serial.device.clone());
             anyhow::ensure!(
                 !device.is_empty(),
                 "sonar: the serial back end needs a device: --device PATH or sonar.serial.device in the mission"
             );
             Backend::Serial {
                 device,
-                baud: args.baud.unwrap_or(mission.sonar.serial.baud),
+                baud: args.baud.unwrap_or(sonar.serial.baud),
             }
         }
         "file" => {
@@ -118,16 +123,5 @@ pub fn run(args: SonarArgs) -> anyhow::Result<()> {
             }
         }
         other => anyhow::bail!("sonar: unknown back end {other:?}; use sim, serial or file"),
-    };
-    let config = oberon_sonar::process::Config {
-        comms: args.common.client.options(&name)?,
-        time_scale: mission.info.time_scale,
-        sonar: mission.sonar,
-        backend,
-    };
-    crate::runtime::block_on(oberon_sonar::process::run(
-        config,
-        crate::runtime::shutdown_signal(),
-    ))??;
-    Ok(())
+    })
 }
