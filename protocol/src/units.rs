@@ -488,6 +488,10 @@ mod bounds_tests {
 /// An angle wrapped to (-pi, pi]: the one wrap every process uses.
 pub fn wrap_pi(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    // In range already: returned exactly (the shift below would round).
+    if a > -PI && a <= PI {
+        return a;
+    }
     let w = (a + PI).rem_euclid(TAU) - PI;
     if w <= -PI {
         w + TAU

@@ -538,7 +538,8 @@ mod tests {
                 });
                 for (i, &b) in targets.iter().enumerate() {
                     let at = wrap_pi(b + shift);
-                    if !published[i] && wrap_pi(bearing - at) > 5.0 * step {
+                    let past = wrap_pi(bearing - at);
+                    if !published[i] && past > 5.0 * step && past < 10.0 * step {
                         published[i] = true;
                         sonar.landmark([turn as f64, at, 5.0 - shift, i as f64]);
                     }
