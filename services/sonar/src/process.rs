@@ -16,7 +16,7 @@ pub use crate::setup::{Backend, Error, FilePlayback, Settings};
 /// Where this sonar's pings come from.
 #[derive(Debug)]
 enum Source {
-    Sim(SimHead),
+    Sim(Box<SimHead>),
     Device {
         task: JoinHandle<()>,
         /// Flush what is held at a stop (a live head; a file flushes at its end).
@@ -49,7 +49,7 @@ impl App for Sonar {
                 let head = SimHead::start(ctx, &s.sonar.scan, &s.sonar.synth, seed, label_radius_m)
                     .map_err(|e| fail(ctx, e))?;
                 ctx.every(head.ping_interval_s());
-                Source::Sim(head)
+                Source::Sim(Box::new(head))
             }
             Backend::Serial { device, baud } => Source::Device {
                 task: backend::serial::spawn(&s.sonar, &device, baud, events)

@@ -78,7 +78,7 @@ impl Listener for BoundedListener {
                 // A flood must not become a flood of log lines.
                 if self.refused.is_power_of_two() {
                     tracing::warn!(
-                        "psd: refused a connection from {peer}: {} already open (the limit); {} refused so far",
+                        "refused a connection from {peer}: {} already open (the limit); {} refused so far",
                         self.limits.max_connections,
                         self.refused
                     );
@@ -162,7 +162,7 @@ impl AsyncRead for DeadlineIo {
                     } else {
                         format!("no request for {IDLE_TIMEOUT:?}")
                     };
-                    tracing::warn!("psd: closed the connection from {}: {what}", this.peer);
+                    tracing::warn!("closed the connection from {}: {what}", this.peer);
                     Poll::Ready(Err(io::Error::new(io::ErrorKind::TimedOut, what)))
                 }
                 Poll::Pending => Poll::Pending,

@@ -163,7 +163,7 @@ impl oberon_app::App for Psd {
             .local_addr()
             .map_err(|e| ctx.fail(format!("cannot listen on {first}: {e}")))?;
         let origins = origin::Origins::new(&c.settings.listen, addr, &c.settings.allow_origins);
-        tracing::debug!("psd: pages allowed from {:?}", origins.list());
+        tracing::debug!("pages allowed from {:?}", origins.list());
         let state = Arc::new(Mutex::new(state::State::new(&c.settings.hub)));
         lock(&state).link.connected = true;
         let (stop, stopping) = watch::channel(false);
@@ -234,7 +234,7 @@ impl oberon_app::App for Psd {
     }
 
     async fn on_stop(&mut self, _ctx: &mut Context) -> Result<(), AppError> {
-        tracing::info!("psd: stopping");
+        tracing::info!("stopping");
         let _ = self.stop.send(true);
         // Browsers are told to close; do not wait on one that hangs.
         if tokio::time::timeout(CLOSE_WAIT, &mut self.server)

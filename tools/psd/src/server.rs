@@ -76,7 +76,7 @@ async fn asset(body: &'static str, kind: &'static str) -> Response {
 }
 
 fn refused(why: &str) -> Response {
-    tracing::warn!("psd: refused a browser: {why}");
+    tracing::warn!("refused a browser: {why}");
     (StatusCode::UNAUTHORIZED, format!("psd: {why}\n")).into_response()
 }
 
@@ -138,7 +138,7 @@ async fn send(socket: &mut WebSocket, text: String) -> Result<(), String> {
 async fn session(mut socket: WebSocket, app: App, peer: SocketAddr, token: Option<String>) {
     let n = app.next_browser.fetch_add(1, Ordering::Relaxed) + 1;
     lock(&app.state).link.browsers += 1;
-    tracing::info!("psd: browser {n} connected from {peer}");
+    tracing::info!("browser {n} connected from {peer}");
     let mut cursors = Cursors::default();
     let mut tick = tokio::time::interval(UPDATE_EVERY);
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
@@ -188,7 +188,7 @@ async fn session(mut socket: WebSocket, app: App, peer: SocketAddr, token: Optio
         }
     }
     lock(&app.state).link.browsers -= 1;
-    tracing::info!("psd: browser {n} ({peer}) gone: {why}");
+    tracing::info!("browser {n} ({peer}) gone: {why}");
 }
 
 /// Answers one request; controls go to the bus only with the token.
@@ -204,14 +204,14 @@ async fn handle(
     let req = match parsed.request {
         Ok(req) => req,
         Err(e) => {
-            tracing::warn!("psd: bad request from {peer}: {e}");
+            tracing::warn!("bad request from {peer}: {e}");
             return control::reply_err(&id, &format!("bad request: {e}"));
         }
     };
     if req.is_control() && !(app.auth.check(parsed.token.as_deref()) || app.auth.check(conn_token))
     {
         let what = control::describe(&req).replace(" sent", "");
-        tracing::warn!("psd: control refused from {peer} (wrong or missing token): {what}");
+        tracing::warn!("control refused from {peer} (wrong or missing token): {what}");
         return control::reply_err(
             &id,
             "control refused: wrong or missing token (open the URL with ?token=... that `oberon psd` printed)",
@@ -232,12 +232,12 @@ async fn handle(
     match sent {
         Ok(()) => {
             if req.is_control() {
-                tracing::info!("psd: {what} (from {peer})");
+                tracing::info!("{what} (from {peer})");
             }
             control::reply_ok(&id, &what)
         }
         Err(e) => {
-            tracing::warn!("psd: could not send {}: {e}", what.replace(" sent:", ""));
+            tracing::warn!("could not send {}: {e}", what.replace(" sent:", ""));
             control::reply_err(&id, &format!("not sent: {e}"))
         }
     }
