@@ -11,7 +11,8 @@ use super::mission::{self, Mission};
 pub type VehicleArgs = StandardArgs;
 
 /// Runs app `A` as `default_name` (or `--name`), its settings taken from
-/// the checked mission by `settings`.
+/// the checked mission (and the process's own flags) by `settings`: their
+/// error ends the process before it joins the hub.
 pub fn run_builtin<A: App>(
     args: &VehicleArgs,
     default_name: &str,
