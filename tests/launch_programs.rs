@@ -544,3 +544,45 @@ fn an_app_section_must_belong_to_a_process_and_the_app_checks_its_own_keys() {
     assert!(err.contains("key `app.watchdog.max_silense`"), "{err}");
     assert!(err.contains("watchdog: "), "the process is named: {err}");
 }
+
+#[test]
+fn status_json_shows_every_app_s_health() {
+    let test_suite = mission("test-suite.toml");
+    let mut l = Launch::start(&[&test_suite, "--duration", "30"]);
+    l.wait_hub();
+    for name in ["sim", "sampler", "vsi", "pid"] {
+        l.wait_started(name);
+    }
+    // Every process reports once a second; give a slow machine a few tries.
+    let mut last = String::new();
+    for _ in 0..10 {
+        let out = Command::new(OBERON)
+            .args(["status", "--json", "--hub", &l.hub])
+            .env("RUST_LOG", "warn")
+            .output()
+            .expect("run oberon status");
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        let apps: Vec<(String, serde_json::Value)> = doc["processes"]
+            .as_array()
+            .expect("processes")
+            .iter()
+            .map(|p| {
+                (
+                    p["name"].as_str().unwrap_or("").to_owned(),
+                    p["app"].clone(),
+                )
+            })
+            .collect();
+        let all = ["sim", "sampler", "vsi", "pid"].iter().all(|n| {
+            apps.iter()
+                .any(|(name, app)| name == n && app["uptime"].as_f64().is_some_and(|t| t > 0.0))
+        });
+        if all {
+            return;
+        }
+        last = format!("{apps:?}");
+        std::thread::sleep(Duration::from_millis(500));
+    }
+    panic!("no APP_STATUS for every process in status --json: {last}");
+}

@@ -51,7 +51,7 @@ impl Timers {
         self.timers
             .iter()
             .map(|t| 1.0 / t.interval.period().as_secs_f64())
-            .sum()
+            .fold(0.0, |sum, rate| sum + rate) // not sum(): its empty sum is -0.0
     }
 
     /// The next tick of any timer (pending for ever with none).

@@ -10,7 +10,9 @@ use std::time::Duration;
 use anyhow::Context;
 use clap::Args;
 use oberon_client::Comms;
-use oberon_protocol::payloads::{HubStatus, ProcessStatus, HUB_STATUS};
+use std::collections::BTreeMap;
+
+use oberon_protocol::payloads::{AppStatus, HubStatus, ProcessStatus, APP_STATUS, HUB_STATUS};
 
 use super::client_args::ClientArgs;
 
@@ -43,25 +45,90 @@ pub fn run(args: StatusArgs) -> anyhow::Result<()> {
     }
     let _log = crate::logging::init(&name);
     let opts = args.client.options(&name)?.reconnect(false);
-    let mut status = crate::runtime::block_on(fetch(opts))??;
+    let (mut status, apps) = crate::runtime::block_on(fetch_with_apps(opts, &name))??;
     if args.json {
         // JSON escapes control characters itself.
-        println!("{}", serde_json::to_string_pretty(&json(&status, &name))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json(&status, &apps, &name))?
+        );
     } else {
         view_state::sanitise(&mut status);
         print!("{}", table(&status, &name));
+        print!("{}", apps_table(&apps));
     }
     Ok(())
 }
 
-/// Asks the hub for its status and waits for the reply addressed to us.
-pub async fn fetch(opts: oberon_client::Options) -> anyhow::Result<HubStatus> {
+/// Longest wait for every process's APP_STATUS (they come once a second).
+const APP_WAIT: Duration = Duration::from_millis(1500);
+
+/// The hub's status, and the latest APP_STATUS of each process on the
+/// App framework (those that send none, such as the hub, are absent).
+async fn fetch_with_apps(
+    opts: oberon_client::Options,
+    me: &str,
+) -> anyhow::Result<(HubStatus, BTreeMap<String, AppStatus>)> {
     let hub = opts.hub.clone();
     let comms = Comms::connect(opts).await?;
-    fetch_on(&comms, &hub).await
+    let mut reports = comms.subscribe(&APP_STATUS);
+    reports.ready().await;
+    let status = fetch_on(&comms, &hub).await?;
+    let wanted: Vec<&str> = status
+        .processes
+        .iter()
+        .map(|p| p.name.as_str())
+        .filter(|n| *n != me)
+        .collect();
+    let mut apps = BTreeMap::new();
+    let collect = async {
+        while let Some(Ok(m)) = reports.recv().await {
+            apps.insert(m.header.source.clone(), m.value);
+            if wanted.iter().all(|n| apps.contains_key(*n)) {
+                break;
+            }
+        }
+    };
+    let _ = tokio::time::timeout(APP_WAIT, collect).await;
+    Ok((status, apps))
 }
 
-/// [`fetch`] on a connection already made.
+/// The apps' health, one line each.
+fn apps_table(apps: &BTreeMap<String, AppStatus>) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    if apps.is_empty() {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "\n{:<20} {:>14} {:>8} {:>10} {:>10} {:>6} {:>8}  warnings",
+        "app", "ticks/s (want)", "mail/s", "p50 us", "max us", "inbox", "bad"
+    );
+    for (name, a) in apps {
+        let warnings: Vec<String> = a
+            .warnings
+            .iter()
+            .map(|w| oberon_protocol::names::printable(w, 120))
+            .collect();
+        let _ = writeln!(
+            out,
+            "{:<20} {:>14} {:>8} {:>10.0} {:>10.0} {:>6} {:>8}  {}",
+            oberon_protocol::names::printable(name, 32),
+            format!("{:.1} ({:.1})", a.tick_rate, a.tick_rate_wanted),
+            si(a.mail_rate),
+            a.handler_p50,
+            a.handler_max,
+            a.inbox_depth,
+            a.bad_mail,
+            warnings.join("; ")
+        );
+    }
+    out
+}
+
+/// Asks the hub for its status on `comms` and waits for the reply
+/// addressed to us.
 pub async fn fetch_on(comms: &Comms, hub: &str) -> anyhow::Result<HubStatus> {
     let mut replies = comms.subscribe(&HUB_STATUS).from("commhub");
     replies.ready().await;
@@ -80,7 +147,7 @@ pub async fn fetch_on(comms: &Comms, hub: &str) -> anyhow::Result<HubStatus> {
         .context("no HUB_STATUS reply within 5 s")?
 }
 
-fn json(status: &HubStatus, me: &str) -> serde_json::Value {
+fn json(status: &HubStatus, apps: &BTreeMap<String, AppStatus>, me: &str) -> serde_json::Value {
     let processes: Vec<serde_json::Value> = status
         .processes
         .iter()
@@ -107,6 +174,8 @@ fn json(status: &HubStatus, me: &str) -> serde_json::Value {
                 "subscriptions": p.subscriptions.iter().map(|s| serde_json::json!({
                     "name": s.name, "source": s.source
                 })).collect::<Vec<_>>(),
+                // The process's own health (APP_STATUS), null when it sends none.
+                "app": apps.get(&p.name),
             })
         })
         .collect();
