@@ -278,16 +278,6 @@ fn the_python_tls_client_against_a_mutual_tls_listener() {
 
 #[test]
 fn the_python_client_over_tls_connects_with_the_right_ca_only() {
-    let help = Command::new(OBERON)
-        .args(["hub", "--help"])
-        .output()
-        .expect("hub --help");
-    if !String::from_utf8_lossy(&help.stdout).contains("--tls-cert") {
-        // The hub's TLS (issue 16) lands on another branch; this test runs
-        // by itself once `oberon hub --tls-cert` exists.
-        eprintln!("NOT RUN: this oberon hub has no --tls-cert yet");
-        return;
-    }
     let dir = Scratch::new("python-tls");
     certificates(&dir, "");
     certificates(&dir, "wrong-");
