@@ -11,7 +11,7 @@ mod python_support;
 use std::process::Command;
 use std::time::Duration;
 
-use common::{free_port, within, Hub, Scratch, OBERON};
+use common::{free_port, within, Hub, Scratch};
 use oberon_protocol::payloads::{Heading, PidAxis, SonarPing, HEADING, PID_GAINS, SONAR_PING};
 use oberon_protocol::Topic;
 use python_support::{python, Driven};
