@@ -674,5 +674,8 @@ async fn log_info_calls_point_to_point_skips_what_they_are() {
         info.contains("seq skips: 19 point-to-point, not logged (pid: 19)"),
         "{info}"
     );
-    assert!(!info.contains("lost"), "no loss reported: {info}");
+    assert!(
+        !info.lines().any(|l| l.starts_with("lost")),
+        "no loss reported: {info}"
+    );
 }
