@@ -243,25 +243,34 @@ fn a_bad_mission_file_names_the_key() {
     let dir = std::env::temp_dir().join(format!("oberon-gpf-mission-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("mkdir");
     let p = dir.join("bad.toml");
-    std::fs::write(&p, "[sim]\nanything = 1\n[gpf]\nloop_rule = \"squares\"\n").expect("write");
-    let out = std::process::Command::new(common::OBERON)
-        .args([
-            "gpf",
-            "--hub",
-            "127.0.0.1:1",
-            "--mission",
-            p.to_str().expect("path"),
-        ])
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("run");
-    let _ = std::fs::remove_dir_all(&dir);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let gpf_on = |text: &str| {
+        std::fs::write(&p, text).expect("write");
+        let out = std::process::Command::new(common::OBERON)
+            .args([
+                "gpf",
+                "--hub",
+                "127.0.0.1:1",
+                "--mission",
+                p.to_str().expect("path"),
+            ])
+            .env("RUST_LOG", "warn")
+            .output()
+            .expect("run");
+        assert!(!out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let err = gpf_on("[mission]\nname = \"m\"\n[gpf]\nloop_rule = \"squares\"\n");
     assert!(
         err.contains("bad.toml") && err.contains("loop_rule"),
         "{err}"
     );
+    // The gpf checks the whole mission as the launcher does (oberon-app).
+    let err = gpf_on("[mission]\nname = \"m\"\n[sim]\nanything = 1\n");
+    assert!(
+        err.contains("bad.toml:4:") && err.contains("key `sim.anything`"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// THRUSTER_CMD above the threshold means the vehicle moves (the suite publishes no
