@@ -3,7 +3,7 @@
 
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use bytes::BytesMut;
 use tokio::io::AsyncWriteExt;
@@ -163,8 +163,9 @@ async fn write_loop(inner: &Inner, half: &mut WriteSide) -> String {
     }
 }
 
-/// A ping timeout that fires this much late means the process was stopped.
-const LATE_TIMER: Duration = Duration::from_millis(500);
+/// After a ping timeout, how long a last look at the socket waits: what a
+/// live hub sent while this process was stopped is already there.
+const LOOK_AGAIN: Duration = Duration::from_millis(50);
 
 /// A local subscription as the reader sees it.
 #[derive(Debug, Clone)]
@@ -230,14 +231,13 @@ async fn read_loop(inner: &Inner, mut reader: FrameReader<ReadSide>) -> String {
                 dispatch(inner, &mut cache, frame).await;
             }
         }
-        let waited = Instant::now();
         match reader.fill(inner.opts.ping_timeout).await {
             Ok(()) => {}
-            // The timer fired late: this process was not running (SIGSTOP,
-            // a swapped-out machine) and the hub may have been talking all
-            // along. Look again before calling the link dead.
-            Err(ReadError::Idle(t)) if waited.elapsed() > t + LATE_TIMER => {
-                tracing::debug!(process = %inner.opts.name, "ping timeout fired late: reading again");
+            // The timer may have fired while this process was not running
+            // (SIGSTOP, a swapped-out machine) with the hub talking all
+            // along: look at the socket once more before calling it dead.
+            Err(ReadError::Idle(_)) if reader.fill(LOOK_AGAIN).await.is_ok() => {
+                tracing::debug!(process = %inner.opts.name, "ping timeout while not running: the hub was there");
             }
             Err(ReadError::Closed | ReadError::ClosedInFrame { .. }) => {
                 return "hub closed the connection".into()
