@@ -11,17 +11,14 @@ pub(crate) fn not_a_hub(bytes: &[u8], max_frame: usize) -> Option<String> {
     if bytes.is_empty() {
         return None;
     }
-    let text: String = bytes[..bytes.len().min(SHOWN)]
+    // Up to the first control character (CR, LF, a binary byte).
+    let first_line: String = bytes[..bytes.len().min(SHOWN)]
         .iter()
-        .map(|&b| {
-            if (0x20..0x7f).contains(&b) {
-                b as char
-            } else {
-                '.'
-            }
-        })
-        .collect();
-    let first_line = text.split('.').next().unwrap_or("").trim().to_owned();
+        .take_while(|&&b| (0x20..0x7f).contains(&b))
+        .map(|&b| b as char)
+        .collect::<String>()
+        .trim()
+        .to_owned();
     if bytes.starts_with(b"HTTP/") {
         return Some(format!("an HTTP server ({first_line:?})"));
     }
