@@ -26,10 +26,7 @@ const MAX_SIGN_CHANGES: usize = 15;
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn holding_depth_does_not_flip_the_vertical_thruster() {
     let mut l = Launch::start(&[&mission("test-fast.toml")]);
-    l.wait_hub();
-    for name in ["sim", "sampler", "vsi", "pid"] {
-        l.wait_started(name);
-    }
+    l.wait_vehicle();
     let comms = Comms::connect(Options::new("observer", &l.hub))
         .await
         .expect("connect");

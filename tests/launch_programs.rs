@@ -549,10 +549,7 @@ fn an_app_section_must_belong_to_a_process_and_the_app_checks_its_own_keys() {
 fn status_json_shows_every_app_s_health() {
     let test_suite = mission("test-suite.toml");
     let mut l = Launch::start(&[&test_suite, "--duration", "30"]);
-    l.wait_hub();
-    for name in ["sim", "sampler", "vsi", "pid"] {
-        l.wait_started(name);
-    }
+    l.wait_vehicle();
     // Every process reports once a second; give a slow machine a few tries.
     let mut last = String::new();
     for _ in 0..10 {

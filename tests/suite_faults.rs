@@ -99,10 +99,7 @@ async fn a_killed_process_is_restarted_and_the_suite_goes_on() {
 #[test]
 fn a_sigkilled_launcher_leaves_no_child_running() {
     let mut l = Launch::start(&[&mission("test-suite.toml")]);
-    l.wait_hub();
-    for name in ["sim", "sampler", "vsi", "pid"] {
-        l.wait_started(name);
-    }
+    l.wait_vehicle();
     let children: Vec<(String, u32, u64)> = l
         .started()
         .into_iter()

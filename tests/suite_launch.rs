@@ -20,10 +20,7 @@ async fn observer(hub: &str, name: &str) -> Comms {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn every_process_joins_and_heading_is_30_hz() {
     let mut l = Launch::start(&[&mission("test-suite.toml")]);
-    l.wait_hub();
-    for name in ["sim", "sampler", "vsi", "pid"] {
-        l.wait_started(name);
-    }
+    l.wait_vehicle();
     let comms = observer(&l.hub, "observer").await;
     // Every process of the mission shows in the hub's status.
     let mut statuses = comms.subscribe(&HUB_STATUS).from("commhub");

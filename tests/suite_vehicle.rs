@@ -21,10 +21,7 @@ const TIME_SCALE: f64 = 4.0;
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_vehicle_reaches_the_first_waypoints_and_holds_depth() {
     let mut l = Launch::start(&[&mission("test-fast.toml")]);
-    l.wait_hub();
-    for name in ["sim", "sampler", "vsi", "pid"] {
-        l.wait_started(name);
-    }
+    l.wait_vehicle();
     let comms = Comms::connect(Options::new("observer", &l.hub))
         .await
         .expect("connect");

@@ -111,6 +111,15 @@ impl Launch {
         }
     }
 
+    /// Waits until the hub listens and the vehicle's processes (sim,
+    /// sampler, vsi, pid) have started.
+    pub fn wait_vehicle(&mut self) {
+        self.wait_hub();
+        for name in ["sim", "sampler", "vsi", "pid"] {
+            self.wait_started(name);
+        }
+    }
+
     /// Waits until the hub listens (and learns its port if it was 0).
     pub fn wait_hub(&mut self) {
         let want = format!("hub listening on {}", self.hub);
