@@ -58,6 +58,7 @@ pub async fn run<A: App>(
     shutdown: impl Future<Output = ()>,
 ) -> Result<(), AppError> {
     let name = setup.options.name.clone();
+    let shutdown = crate::signal::arm(shutdown).await;
     let comms = Comms::connect(A::options(setup.options)).await?;
     let (events_tx, events_rx) = mpsc::channel(EVENT_QUEUE);
     let mut ctx = Context::new(name, comms.clone(), setup.clock, events_tx);
