@@ -1,10 +1,10 @@
 //! The standard flags of every process and client tool, each also taken
 //! from the launcher's environment: the hub, the token, TLS to it, the
-//! name, the mission file.
+//! name, the mission file, the mission clock.
 
 use std::path::{Path, PathBuf};
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use oberon_client::{Options, TlsOptions};
 
 /// How to reach the hub.
@@ -74,6 +74,21 @@ pub struct StandardArgs {
     /// Name on the bus (default: the program's own).
     #[arg(long, env = "OBERON_NAME")]
     pub name: Option<String>,
+    /// Mission clock: `mission` (wall time x the mission's time_scale) or
+    /// `playback` (the log time of `oberon play --clock`; waits for it).
+    #[arg(long, env = "OBERON_CLOCK", value_enum, default_value_t = ClockSource::Mission)]
+    pub clock: ClockSource,
+}
+
+/// Where an app's mission time comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum ClockSource {
+    /// Wall time x `[mission] time_scale`.
+    #[default]
+    Mission,
+    /// PLAYBACK_CLOCK from `oberon play --clock`: ticks follow the replay's
+    /// rate, stop while it pauses, and wait for its first message.
+    Playback,
 }
 
 impl StandardArgs {

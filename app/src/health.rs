@@ -51,6 +51,11 @@ impl Health {
         self.max_us = self.max_us.max(us);
     }
 
+    /// Wall time since the app started.
+    pub fn uptime(&self) -> Duration {
+        self.started.elapsed()
+    }
+
     pub fn tick(&mut self) {
         self.ticks += 1;
     }

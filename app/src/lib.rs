@@ -6,7 +6,8 @@
 //! delivers every subscribed message in the hub's order, decoded once (a
 //! frame of the wrong schema is a counted warning, never garbage); ticks
 //! on the mission clock (mission time = wall time x `time_scale`, through
-//! the [`Clock`] trait); its mission section parsed strictly, with
+//! the [`Clock`] trait, or a replay's log time with `--clock playback`,
+//! [`FollowedClock`]); its mission section parsed strictly, with
 //! file:line:key errors; the standard flags and the launcher's
 //! environment; SIGINT/SIGTERM handled once (the inbox drains, the link
 //! closes); one error type naming the process; tracing spans per app and
@@ -47,6 +48,7 @@ pub mod args;
 pub mod clock;
 mod context;
 mod error;
+mod follow;
 mod health;
 pub mod logging;
 mod mail;
@@ -59,6 +61,7 @@ pub use app::App;
 pub use clock::{Clock, ScaledClock};
 pub use context::{Context, EventSender};
 pub use error::AppError;
+pub use follow::FollowedClock;
 pub use mail::{Interest, Mail};
 pub use runner::{main, run, Setup};
 pub use ticks::{Tick, TickId};

@@ -9,19 +9,21 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use clap::Parser;
+use oberon_client::Subscription;
 use oberon_client::{Comms, Inbox, Options};
 use oberon_protocol::frame::Frame;
-use oberon_protocol::payloads::APP_STATUS;
+use oberon_protocol::payloads::{PlaybackClock, APP_STATUS, PLAYBACK_CLOCK};
 use serde::de::DeserializeOwned;
 use tokio::sync::mpsc;
 use tokio::time::{Instant, MissedTickBehavior};
 use tracing::Instrument;
 
 use crate::app::App;
-use crate::args::StandardArgs;
+use crate::args::{ClockSource, StandardArgs};
 use crate::clock::{Clock, ScaledClock};
 use crate::context::Context;
 use crate::error::AppError;
+use crate::follow::FollowedClock;
 use crate::health::Health;
 use crate::mail;
 use crate::mission;
@@ -33,12 +35,16 @@ const EVENT_QUEUE: usize = 1024;
 const DRAIN_WAIT: Duration = Duration::from_secs(2);
 /// How often APP_STATUS goes out (wall time).
 const REPORT_EVERY: Duration = Duration::from_secs(1);
+/// How long a followed clock waits for PLAYBACK_CLOCK before it warns.
+const CLOCK_PATIENCE: Duration = Duration::from_secs(5);
 
 /// What an app is started with besides its settings.
 #[derive(Debug, Clone)]
 pub struct Setup {
     pub options: Options,
     pub clock: Arc<dyn Clock>,
+    /// The clock fed from PLAYBACK_CLOCK, when `clock` is it.
+    pub follow: Option<Arc<FollowedClock>>,
 }
 
 impl Setup {
@@ -47,6 +53,22 @@ impl Setup {
         Setup {
             options,
             clock: Arc::new(ScaledClock::new(time_scale)),
+            follow: None,
+        }
+    }
+
+    /// Mission time from `source`, for a mission at `time_scale`.
+    pub fn with_clock(options: Options, time_scale: f64, source: ClockSource) -> Setup {
+        match source {
+            ClockSource::Mission => Setup::new(options, time_scale),
+            ClockSource::Playback => {
+                let follow = Arc::new(FollowedClock::new(time_scale));
+                Setup {
+                    options,
+                    clock: follow.clone(),
+                    follow: Some(follow),
+                }
+            }
         }
     }
 }
@@ -60,6 +82,21 @@ pub async fn run<A: App>(
     let name = setup.options.name.clone();
     let shutdown = crate::signal::arm(shutdown).await;
     let comms = Comms::connect(A::options(setup.options)).await?;
+    let follow = match setup.follow {
+        Some(clock) => {
+            tracing::info!(
+                "mission time follows PLAYBACK_CLOCK (oberon play --clock); ticks wait for it"
+            );
+            let mut sub = comms.subscribe(&PLAYBACK_CLOCK);
+            sub.ready().await;
+            Some(Follow {
+                clock,
+                sub,
+                warned: false,
+            })
+        }
+        None => None,
+    };
     let (events_tx, events_rx) = mpsc::channel(EVENT_QUEUE);
     let mut ctx = Context::new(name, comms.clone(), setup.clock, events_tx);
     let app = A::start(settings, &mut ctx).await?;
@@ -68,6 +105,7 @@ pub async fn run<A: App>(
         timers: Timers::default(),
         health: Health::new(),
         events: events_rx,
+        follow,
     };
     running.sync(&mut ctx).await?;
     let result = running.run(app, &mut ctx, shutdown).await;
@@ -131,7 +169,7 @@ where
         .build()
         .map_err(|e| AppError::failed(name, format!("cannot start the tokio runtime: {e}")))?;
     runtime.block_on(run::<A>(
-        Setup::new(options, time_scale),
+        Setup::with_clock(options, time_scale, args.clock),
         settings,
         crate::signal::shutdown_signal(),
     ))
@@ -142,6 +180,28 @@ struct Running {
     timers: Timers,
     health: Health,
     events: mpsc::Receiver<Box<dyn Any + Send>>,
+    follow: Option<Follow>,
+}
+
+/// A followed clock and the PLAYBACK_CLOCK messages it is fed from.
+struct Follow {
+    clock: Arc<FollowedClock>,
+    sub: Subscription<PlaybackClock>,
+    warned: bool,
+}
+
+/// The next PLAYBACK_CLOCK (pending for ever without a followed clock, or
+/// once the link closed: the inbox reports that).
+async fn next_clock(
+    follow: &mut Option<Follow>,
+) -> Result<PlaybackClock, oberon_client::RecvError> {
+    match follow {
+        Some(f) => match f.sub.recv().await {
+            Some(m) => m.map(|m| m.value),
+            None => std::future::pending().await,
+        },
+        None => std::future::pending().await,
+    }
 }
 
 impl Running {
@@ -153,14 +213,19 @@ impl Running {
     ) -> Result<(), AppError> {
         let mut report = tokio::time::interval_at(Instant::now() + REPORT_EVERY, REPORT_EVERY);
         report.set_missed_tick_behavior(MissedTickBehavior::Delay);
-        let scale = ctx.clock().scale();
+        let clock = ctx.clock().clone();
         tokio::pin!(shutdown);
         while !ctx.stop {
             tokio::select! {
                 biased;
                 _ = &mut shutdown => break,
                 _ = report.tick() => self.report(ctx).await,
-                tick = self.timers.next(scale) => {
+                m = next_clock(&mut self.follow) => match (m, &self.follow) {
+                    (Ok(m), Some(f)) => f.clock.update(&m, Instant::now()),
+                    (Ok(_), None) => {}
+                    (Err(e), _) => ctx.warn(e),
+                },
+                tick = self.timers.next(clock.as_ref()) => {
                     self.health.tick();
                     let began = Instant::now();
                     app.on_tick(ctx, tick)
@@ -255,10 +320,15 @@ impl Running {
     }
 
     async fn report(&mut self, ctx: &mut Context) {
+        if let Some(f) = &mut self.follow {
+            if !f.warned && !f.clock.started() && self.health.uptime() >= CLOCK_PATIENCE {
+                f.warned = true;
+                ctx.warn("no PLAYBACK_CLOCK yet (is `oberon play --clock` running?): mission time stands at 0 and ticks wait");
+            }
+        }
         let dropped = ctx.comms().dropped();
-        let status = self
-            .health
-            .report(&mut ctx.warnings, self.timers.wanted_rate(), dropped);
+        let wanted = self.timers.wanted_rate(ctx.clock().as_ref());
+        let status = self.health.report(&mut ctx.warnings, wanted, dropped);
         if let Err(e) = ctx.comms().publish(&APP_STATUS, &status).await {
             tracing::debug!("APP_STATUS not sent: {e}");
         }

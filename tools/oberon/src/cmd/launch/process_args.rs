@@ -1,5 +1,5 @@
 //! How the `oberon` binary's built-in processes start: the standard flags
-//! (hub, token, name, mission), the whole mission checked as the launcher
+//! (hub, token, name, mission, clock), the whole mission checked as the launcher
 //! checks it, then the process's App on the framework with its section.
 
 use oberon_app::args::StandardArgs;
@@ -22,7 +22,11 @@ pub fn run_builtin<A: App>(
     let _log = crate::logging::init(&name);
     let mission = mission::load(args.mission.as_deref())?;
     let settings = settings(&mission).map_err(|e| anyhow::anyhow!("{name}: {e:#}"))?;
-    let setup = Setup::new(args.client.options(&name)?, mission.info.time_scale);
+    let setup = Setup::with_clock(
+        args.client.options(&name)?,
+        mission.info.time_scale,
+        args.clock,
+    );
     crate::runtime::block_on(oberon_app::run::<A>(
         setup,
         settings,
