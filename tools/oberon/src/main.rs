@@ -4,6 +4,8 @@
 
 mod bench;
 mod cmd;
+#[cfg(test)]
+mod help_check;
 mod runtime;
 
 use clap::{Parser, Subcommand};

@@ -63,13 +63,16 @@ pub enum LogCommand {
     },
     /// One decoded line per message, values with their units.
     Cat {
+        /// The log (.mcap).
         file: PathBuf,
         #[command(flatten)]
         filters: Filters,
     },
     /// Write the log as JSON Lines or as MCAP with JSON messages.
     Export {
+        /// The log (.mcap).
         file: PathBuf,
+        /// What to write.
         #[arg(long, value_enum, default_value = "jsonl")]
         format: Format,
         /// Output file (JSON Lines go to stdout without it).
@@ -79,9 +82,15 @@ pub enum LogCommand {
         filters: Filters,
     },
     /// Build a log from JSON Lines written by `export` (exact round trip).
-    Import { input: PathBuf, output: PathBuf },
+    Import {
+        /// JSON Lines written by `oberon log export`.
+        input: PathBuf,
+        /// The log (.mcap) to write.
+        output: PathBuf,
+    },
     /// Copy every complete chunk of a crashed or damaged log into a clean file.
     Recover {
+        /// The damaged log (.mcap).
         file: PathBuf,
         /// Output file (default: FILE's stem + .recovered.mcap beside it).
         #[arg(short, long, conflicts_with = "in_place")]

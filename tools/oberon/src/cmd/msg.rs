@@ -22,6 +22,7 @@ pub struct MsgArgs {
 pub enum MsgCommand {
     /// Every message: name, payload type, version, schema id, publishers, rate.
     List {
+        /// Print one JSON document.
         #[arg(long)]
         json: bool,
     },
@@ -30,6 +31,7 @@ pub enum MsgCommand {
     Show {
         /// Message name, such as HEADING.
         name: String,
+        /// Print one JSON document.
         #[arg(long)]
         json: bool,
     },
@@ -38,6 +40,7 @@ pub enum MsgCommand {
     /// Generated message types for another language, written under DIR:
     /// `gen python clients/python/oberon`, `gen cpp clients/cpp`.
     Gen {
+        /// The language to write types for.
         language: Language,
         /// The folder to write into (the checked-in copies live in
         /// clients/python/oberon and clients/cpp).

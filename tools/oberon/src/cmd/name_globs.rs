@@ -1,8 +1,10 @@
 //! Message-name globs as an operator types them: a glob that can never
 //! match a message name is an error saying why, and several globs are
-//! merged into one stream of messages (each message once).
+//! merged into one stream of messages (each message once). The live
+//! commands take them as the log tools do: `--only`, `--exclude`, `--from`.
 
 use anyhow::bail;
+use clap::Args;
 use oberon_client::{Comms, RawMessage, RecvError};
 use oberon_protocol::glob::{glob_match, is_valid_glob};
 use tokio::sync::mpsc;
@@ -51,32 +53,87 @@ pub fn check_source(glob: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The name and source filters of a live command, spelt as the log tools
+/// spell them.
+#[derive(Debug, Clone, Default, Args)]
+pub struct LiveFilters {
+    /// Only message names matching this glob (repeatable; the same as a
+    /// positional NAME_GLOB where the command takes one).
+    #[arg(long, value_name = "NAME_GLOB")]
+    pub only: Vec<String>,
+    /// Leave out message names matching this glob (repeatable).
+    #[arg(long, value_name = "NAME_GLOB")]
+    pub exclude: Vec<String>,
+    /// Only messages from sources matching this glob (repeatable; default:
+    /// every source).
+    #[arg(long, value_name = "SOURCE_GLOB")]
+    pub from: Vec<String>,
+}
+
+impl LiveFilters {
+    /// The name globs: `positional` and `--only`, or `*` with neither.
+    pub fn names(&self, positional: &[String]) -> Vec<String> {
+        let names: Vec<String> = positional.iter().chain(&self.only).cloned().collect();
+        if names.is_empty() {
+            vec!["*".to_owned()]
+        } else {
+            names
+        }
+    }
+
+    /// Checks every glob, naming the bad one and why.
+    pub fn check(&self, positional: &[String]) -> anyhow::Result<()> {
+        for g in self.names(positional).iter().chain(&self.exclude) {
+            check(g)?;
+        }
+        for g in &self.from {
+            check_source(g)?;
+        }
+        Ok(())
+    }
+
+    fn sources(&self) -> Vec<String> {
+        if self.from.is_empty() {
+            vec!["*".to_owned()]
+        } else {
+            self.from.clone()
+        }
+    }
+}
+
 /// What [`subscribe`] yields.
 pub type Item = Result<RawMessage, RecvError>;
 
-/// Subscribes to every glob (from sources matching `from`) once they are
-/// checked, and returns when every subscription is in place. A message
-/// that several globs match comes once: from the first glob that does.
+/// Subscribes to every name glob of `positional` and `filters` from every
+/// source glob, once they are checked, and returns when every subscription
+/// is in place. A message that several pairs match comes once: from the
+/// first pair that does; one `--exclude` matches is left out.
 pub async fn subscribe(
     comms: &Comms,
-    globs: &[String],
-    from: &str,
+    positional: &[String],
+    filters: &LiveFilters,
 ) -> anyhow::Result<mpsc::UnboundedReceiver<Item>> {
-    for g in globs {
-        check(g)?;
-    }
-    check_source(from)?;
+    filters.check(positional)?;
+    let pairs: Vec<(String, String)> = filters
+        .names(positional)
+        .into_iter()
+        .flat_map(|n| filters.sources().into_iter().map(move |s| (n.clone(), s)))
+        .collect();
     let (tx, rx) = mpsc::unbounded_channel();
-    for (k, glob) in globs.iter().enumerate() {
+    for (k, (glob, from)) in pairs.iter().enumerate() {
         let mut sub = comms.subscribe_raw(glob).from(from);
         sub.ready().await;
-        let earlier: Vec<String> = globs[..k].to_vec();
+        let earlier = pairs[..k].to_vec();
+        let exclude = filters.exclude.clone();
         let tx = tx.clone();
         tokio::spawn(async move {
             while let Some(item) = sub.recv().await {
                 if let Ok(m) = &item {
-                    let name = m.header().name;
-                    if earlier.iter().any(|g| glob_match(g, name)) {
+                    let h = m.header();
+                    let seen = |(n, s): &(String, String)| {
+                        glob_match(n, h.name) && glob_match(s, h.source)
+                    };
+                    if earlier.iter().any(seen) || exclude.iter().any(|g| glob_match(g, h.name)) {
                         continue;
                     }
                 }

@@ -17,12 +17,12 @@ use super::client_args::ClientArgs;
 pub struct SpyArgs {
     #[command(flatten)]
     pub client: ClientArgs,
-    /// Message names to show (globs; a message matching several shows once).
-    #[arg(default_value = "*", value_name = "NAME_GLOB")]
+    /// Message names to show (globs, default every name; a message matching
+    /// several shows once).
+    #[arg(value_name = "NAME_GLOB")]
     pub name_globs: Vec<String>,
-    /// Only messages from sources matching this glob.
-    #[arg(long, default_value = "*")]
-    pub from: String,
+    #[command(flatten)]
+    pub filters: super::name_globs::LiveFilters,
     /// One JSON object per line.
     #[arg(long)]
     pub json: bool,
@@ -74,11 +74,9 @@ pub fn run(args: SpyArgs) -> anyhow::Result<()> {
 }
 
 async fn spy(args: SpyArgs, opts: oberon_client::Options) -> anyhow::Result<()> {
-    for g in &args.name_globs {
-        super::name_globs::check(g)?;
-    }
+    args.filters.check(&args.name_globs)?;
     let comms = Comms::connect(opts).await?;
-    let mut sub = super::name_globs::subscribe(&comms, &args.name_globs, &args.from).await?;
+    let mut sub = super::name_globs::subscribe(&comms, &args.name_globs, &args.filters).await?;
     let started = Instant::now();
     let mut rates: BTreeMap<String, NameRate> = BTreeMap::new();
     let deadline = match args.duration {

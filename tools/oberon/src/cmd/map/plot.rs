@@ -33,8 +33,15 @@ use super::filter_args::FilterArgs;
 #[derive(Debug, Args)]
 pub struct PlotArgs {
     /// JSONL event file or MCAP log.
+    #[arg(
+        value_name = "FILE",
+        conflicts_with = "input",
+        required_unless_present = "input"
+    )]
+    pub file: Option<PathBuf>,
+    /// The same as FILE (the older spelling).
     #[arg(long, short = 'i')]
-    pub input: PathBuf,
+    pub input: Option<PathBuf>,
     /// Directory for the SVG and PNG figures (created if missing).
     #[arg(long, short = 'o', default_value = ".")]
     pub out: PathBuf,
@@ -43,7 +50,10 @@ pub struct PlotArgs {
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {
-    let x = execute(&args.input, &args.filter)?;
+    let Some(input) = args.file.as_ref().or(args.input.as_ref()) else {
+        anyhow::bail!("map plot: give the FILE to plot");
+    };
+    let x = execute(input, &args.filter)?;
     for f in write_all(&args.out, &x.events, &x.result, &x.history)? {
         println!("wrote {}", f.display());
     }

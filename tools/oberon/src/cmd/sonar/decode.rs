@@ -8,6 +8,7 @@ use oberon_sonar::{decode_capture, report_json, Protocol};
 
 #[derive(Debug, Args)]
 pub struct DecodeArgs {
+    /// The raw capture of the head's serial bytes.
     pub file: PathBuf,
     /// seanet or imagenex881.
     #[arg(long)]

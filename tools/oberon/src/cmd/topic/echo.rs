@@ -19,9 +19,8 @@ pub struct EchoArgs {
     /// Print only this field, by path (`a.b`, `landmarks.0.x`).
     #[arg(long, value_name = "PATH")]
     pub field: Option<String>,
-    /// Only messages from sources matching this glob.
-    #[arg(long, default_value = "*")]
-    pub from: String,
+    #[command(flatten)]
+    pub filters: crate::cmd::name_globs::LiveFilters,
     /// Exit after this many messages.
     #[arg(long)]
     pub count: Option<u64>,
@@ -40,7 +39,7 @@ pub fn field<'a>(v: &'a Value, path: &str) -> Option<&'a Value> {
 }
 
 pub fn run(args: EchoArgs, me: &str) -> anyhow::Result<()> {
-    crate::cmd::name_globs::check(&args.name)?;
+    args.filters.check(std::slice::from_ref(&args.name))?;
     let opts = args.common.client.options(me)?.queue(1 << 16, 256 << 20);
     crate::runtime::block_on(echo(args, opts))?
 }
@@ -48,7 +47,7 @@ pub fn run(args: EchoArgs, me: &str) -> anyhow::Result<()> {
 async fn echo(args: EchoArgs, opts: oberon_client::Options) -> anyhow::Result<()> {
     let comms = Comms::connect(opts).await?;
     let globs = [args.name.clone()];
-    let mut rx = crate::cmd::name_globs::subscribe(&comms, &globs, &args.from).await?;
+    let mut rx = crate::cmd::name_globs::subscribe(&comms, &globs, &args.filters).await?;
     let shutdown = crate::runtime::shutdown_signal();
     tokio::pin!(shutdown);
     let mut out = Out::stdout();

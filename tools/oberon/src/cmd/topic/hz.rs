@@ -16,12 +16,11 @@ use crate::cmd::pipe::Out;
 pub struct HzArgs {
     #[command(flatten)]
     pub common: Common,
-    /// Message names to measure (globs).
-    #[arg(required = true, value_name = "NAME_GLOB")]
+    /// Message names to measure (globs; or --only).
+    #[arg(value_name = "NAME_GLOB", required_unless_present = "only")]
     pub name_globs: Vec<String>,
-    /// Only messages from sources matching this glob.
-    #[arg(long, default_value = "*")]
-    pub from: String,
+    #[command(flatten)]
+    pub filters: crate::cmd::name_globs::LiveFilters,
     /// Seconds of messages the figures are over.
     #[arg(long, default_value_t = 5.0)]
     pub window: f64,
@@ -77,9 +76,7 @@ fn figures(name: &str, source: &str, stamps: &VecDeque<u64>) -> Option<Figures> 
 }
 
 pub fn run(args: HzArgs, me: &str) -> anyhow::Result<()> {
-    for g in &args.name_globs {
-        crate::cmd::name_globs::check(g)?;
-    }
+    args.filters.check(&args.name_globs)?;
     let window = seconds("window", args.window)?;
     let every = seconds("every", args.every)?;
     let duration = args.duration.map(|d| seconds("duration", d)).transpose()?;
@@ -95,7 +92,7 @@ async fn measure(
     duration: Option<Duration>,
 ) -> anyhow::Result<()> {
     let comms = Comms::connect(opts).await?;
-    let mut rx = crate::cmd::name_globs::subscribe(&comms, &args.name_globs, &args.from).await?;
+    let mut rx = crate::cmd::name_globs::subscribe(&comms, &args.name_globs, &args.filters).await?;
     let window_ns = window.as_nanos() as u64;
     let mut stamps: BTreeMap<(String, String), VecDeque<u64>> = BTreeMap::new();
     let mut tick = tokio::time::interval_at(tokio::time::Instant::now() + every, every);
