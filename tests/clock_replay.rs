@@ -318,3 +318,47 @@ async fn apps_started_with_clock_playback_run_on_the_replays_log_time() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `[launch] clock` reaches every process as OBERON_CLOCK, and a process's
+/// own `env` wins.
+#[test]
+fn the_launchers_clock_key_is_handed_down() {
+    let dir = std::env::temp_dir().join(format!("oberon-clock-key-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let probe = |name: &str, env: &str| {
+        format!(
+            "[[process]]\nname = \"{name}\"\ncommand = [\"sh\", \"-c\", \"echo clock=$OBERON_CLOCK\"]\nrestart = \"never\"\n{env}\n"
+        )
+    };
+    let text = format!(
+        "[mission]\nname = \"t\"\nduration = 20.0\n\n[launch]\nstop_timeout = 1.0\njoin_timeout = 0.0\nclock = \"playback\"\n\n{}{}",
+        probe("follows", ""),
+        probe("own", "env = { OBERON_CLOCK = \"mission\" }"),
+    );
+    let file = dir.join("m.toml");
+    std::fs::write(&file, text).expect("write");
+    let mut l = Launch::start(&[file.to_str().expect("utf-8")]);
+    let status = l.wait_exit(Duration::from_secs(30));
+    assert!(status.success(), "{}", l.dump());
+    let out = l.stdout_text();
+    let said = |name: &str| {
+        out.lines()
+            .find_map(|line| line.trim_start().strip_prefix(&format!("{name} | ")))
+            .map(str::to_owned)
+    };
+    assert_eq!(said("follows").as_deref(), Some("clock=playback"), "{out}");
+    assert_eq!(said("own").as_deref(), Some("clock=mission"), "{out}");
+
+    std::fs::write(
+        &file,
+        "[mission]\nname = \"t\"\n\n[launch]\nclock = \"log\"\n",
+    )
+    .expect("write");
+    let bad = Command::new(OBERON)
+        .args(["launch", file.to_str().expect("utf-8"), "--check"])
+        .output()
+        .expect("launch --check");
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && err.contains("clock"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -80,8 +80,10 @@ pub struct StandardArgs {
     pub clock: ClockSource,
 }
 
-/// Where an app's mission time comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+/// Where an app's mission time comes from (`--clock`, OBERON_CLOCK, the
+/// launcher's `[launch] clock`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ClockSource {
     /// Wall time x `[mission] time_scale`.
     #[default]
@@ -89,6 +91,16 @@ pub enum ClockSource {
     /// PLAYBACK_CLOCK from `oberon play --clock`: ticks follow the replay's
     /// rate, stop while it pauses, and wait for its first message.
     Playback,
+}
+
+impl ClockSource {
+    /// The flag's (and OBERON_CLOCK's) spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ClockSource::Mission => "mission",
+            ClockSource::Playback => "playback",
+        }
+    }
 }
 
 impl StandardArgs {

@@ -94,6 +94,13 @@ impl Check<'_> {
             let _ = writeln!(o, "# --set {}", ov.raw);
         }
         let _ = writeln!(o, "# hub: {}", self.hub);
+        if let Some(clock) = m.launch.clock {
+            let _ = writeln!(
+                o,
+                "# clock: {} (OBERON_CLOCK of every process)",
+                clock.as_str()
+            );
+        }
         if let Some(t) = self.tls {
             let mtls = if t.client_ca.is_some() {
                 ", mutual"
@@ -132,6 +139,7 @@ impl Check<'_> {
             mission_path: mission_file,
             mission_file,
             log_dir: self.log_dir,
+            clock: m.launch.clock,
         };
         let _ = writeln!(o, "# processes, in start order:");
         for (p, program) in m.processes.iter().zip(self.programs) {

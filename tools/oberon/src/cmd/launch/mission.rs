@@ -194,6 +194,11 @@ pub struct LaunchSettings {
     pub join_timeout: f64,
     /// `[launch.tls]`: TLS on the hub's TCP link.
     pub tls: Option<super::link_tls::LinkTls>,
+    /// The mission clock every process is handed as OBERON_CLOCK:
+    /// "mission" or "playback" (follow `oberon play --clock`); unset, a
+    /// process inherits the launcher's OBERON_CLOCK, if any. A process's
+    /// own `env` wins.
+    pub clock: Option<oberon_app::args::ClockSource>,
 }
 
 impl Default for LaunchSettings {
@@ -205,6 +210,7 @@ impl Default for LaunchSettings {
             hub: None,
             join_timeout: 10.0,
             tls: None,
+            clock: None,
         }
     }
 }

@@ -41,6 +41,8 @@ pub struct Context<'a> {
     /// A file holding the mission as it runs (`--mission FILE`).
     pub mission_file: Option<&'a Path>,
     pub log_dir: &'a Path,
+    /// `[launch] clock`, handed down as OBERON_CLOCK.
+    pub clock: Option<oberon_app::args::ClockSource>,
 }
 
 /// Environment variables a process gets, and those it must not inherit.
@@ -70,7 +72,7 @@ impl Program {
 
     /// OBERON_HUB, OBERON_NAME, OBERON_MISSION, OBERON_TOKEN_FILE, the
     /// OBERON_TLS_* files (and OBERON_LOG_DIR for a `command` with
-    /// `log_dir = true`), then the
+    /// `log_dir = true`), OBERON_CLOCK with `[launch] clock`, then the
     /// process's own `env`.
     pub fn env(&self, spec: &ProcessSpec, cx: &Context<'_>) -> Env {
         let mut env = vec![
@@ -95,6 +97,9 @@ impl Program {
         path("OBERON_MISSION", mission);
         if !self.oberon && spec.log_dir {
             path("OBERON_LOG_DIR", Some(cx.log_dir));
+        }
+        if let Some(clock) = cx.clock {
+            env.push(("OBERON_CLOCK".to_owned(), clock.as_str().to_owned()));
         }
         env.extend(spec.env.iter().map(|(k, v)| (k.clone(), v.clone())));
         (env, remove)

@@ -262,6 +262,7 @@ impl Supervisor {
             mission_path: self.plan.mission_path.as_deref(),
             mission_file: self.plan.mission_file.as_deref(),
             log_dir: &self.plan.log_dir,
+            clock: self.plan.mission.launch.clock,
         }
     }
 
