@@ -46,6 +46,15 @@ pub async fn arm<F: Future<Output = ()>>(shutdown: F) -> Armed<F> {
     }
 }
 
+impl<F> std::fmt::Debug for Armed<F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Armed::Waiting(_) => "Armed::Waiting",
+            Armed::Fired => "Armed::Fired",
+        })
+    }
+}
+
 impl<F: Future<Output = ()>> Future for Armed<F> {
     type Output = ();
 
