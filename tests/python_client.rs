@@ -184,11 +184,27 @@ fn a_python_spy_over_a_pool_trial_decodes_every_message_as_the_rust_export() {
         .enumerate()
         .map(|(i, v)| (key(v), i))
         .collect();
+    // Each stream's logged span: the spy and the logger join and leave at
+    // different moments, so only what the spy heard inside it must be logged.
+    let mut span: HashMap<(String, String), (u64, u64)> = HashMap::new();
+    for v in &logged {
+        let (source, name, seq) = key(v);
+        let e = span.entry((source, name)).or_insert((seq, seq));
+        e.0 = e.0.min(seq);
+        e.1 = e.1.max(seq);
+    }
     // Message for message: every decoded value the spy saw equals the
     // export's; between the first and the last it matched, it missed none.
     let mut matched = Vec::new();
+    let mut unlogged = Vec::new();
     for v in &seen {
         let Some(&i) = index.get(&key(v)) else {
+            let (source, name, seq) = key(v);
+            if let Some(&(lo, hi)) = span.get(&(source.clone(), name.clone())) {
+                if (lo..=hi).contains(&seq) {
+                    unlogged.push(format!("{source}/{name}#{seq}"));
+                }
+            }
             continue;
         };
         let mut expected = logged[i].clone();
@@ -203,10 +219,10 @@ fn a_python_spy_over_a_pool_trial_decodes_every_message_as_the_rust_export() {
         matched.push(i);
     }
     assert!(
-        matched.len() + 50 >= seen.len(),
-        "{} of {} matched",
-        matched.len(),
-        seen.len()
+        unlogged.is_empty(),
+        "{} messages the spy heard inside the log's span are not in the log: {:?}",
+        unlogged.len(),
+        &unlogged[..unlogged.len().min(10)]
     );
     matched.sort_unstable();
     let (first, last) = (matched[0], matched[matched.len() - 1]);
