@@ -7,15 +7,10 @@
 
 mod child;
 mod effective;
-pub mod embedded;
 mod joins;
-pub mod link_tls;
-pub use oberon_app::mission::locate;
-pub mod machine;
-pub mod mission;
-mod overrides;
+// The mission's parsing and checking is a library (the fuzz target uses it).
+pub use oberon_mission::{embedded, link_tls, machine, mission, overrides, process_spec};
 mod process_args;
-pub mod process_spec;
 mod program;
 mod summary;
 mod supervisor;

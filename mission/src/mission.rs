@@ -5,7 +5,8 @@
 //!
 //! Adding a process to a mission is one `[[process]]` table; giving it
 //! settings is one section here (a field of `Document` with its type) and
-//! one table in the file.
+//! one table in the file. `--set` overrides are written into the text
+//! first (`overrides`), so they are checked exactly as the file is.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -14,12 +15,12 @@ use oberon_protocol::units as bounds;
 use oberon_protocol::units::de as units;
 use serde::Deserialize;
 
-use super::embedded::POOL_TRIAL;
-use super::locate::{parse_path, path_at, span_of, Seg};
-use super::machine::{check_machines, is_host_port, resolve_paths, MachineSpec};
-use super::overrides::{self, Override, SetArg};
-use super::process_spec::check_processes;
-pub use super::process_spec::ProcessSpec;
+use crate::embedded::POOL_TRIAL;
+use crate::machine::{check_machines, is_host_port, resolve_paths, MachineSpec};
+use crate::overrides::{self, Override, SetArg};
+use crate::process_spec::check_processes;
+pub use crate::process_spec::ProcessSpec;
+use oberon_app::mission::locate::{parse_path, path_at, span_of, Seg};
 pub use oberon_app::mission::MissionError;
 use oberon_app::mission::{lines, unknown_field};
 
@@ -147,7 +148,7 @@ struct Document {
     /// Read by `oberon gpf` itself; parsed here so a bad key fails at launch.
     #[serde(default)]
     #[allow(dead_code)]
-    gpf: crate::cmd::gpf::MissionGpf,
+    gpf: crate::gpf::MissionGpf,
     /// `[app.NAME]`: the section of a user's app started as `[[process]]`
     /// NAME; the app checks it itself when it starts (oberon-app).
     #[serde(default)]
@@ -193,7 +194,7 @@ pub struct LaunchSettings {
     /// before the launcher warns that it never did; 0: no watch.
     pub join_timeout: f64,
     /// `[launch.tls]`: TLS on the hub's TCP link.
-    pub tls: Option<super::link_tls::LinkTls>,
+    pub tls: Option<crate::link_tls::LinkTls>,
 }
 
 impl Default for LaunchSettings {
@@ -269,7 +270,6 @@ pub fn load_with(path: Option<&Path>, sets: &[SetArg]) -> Result<Mission, Missio
 }
 
 /// Parses and checks a mission text.
-#[cfg(test)]
 pub fn parse(text: &str, origin: Origin) -> Result<Mission, MissionError> {
     parse_with(text, origin, &[])
 }

@@ -44,7 +44,7 @@ pub struct MachineSpec {
     pub token_file: Option<PathBuf>,
     /// TLS on this machine's hub link (wins over `[launch.tls]`).
     #[serde(default)]
-    pub tls: Option<super::link_tls::LinkTls>,
+    pub tls: Option<crate::link_tls::LinkTls>,
     #[serde(default)]
     pub zenoh: Option<MachineZenoh>,
 }
@@ -449,7 +449,7 @@ impl MachineZenoh {
 
 #[cfg(test)]
 mod tests {
-    use super::super::mission::{load, parse, Origin};
+    use crate::mission::{load, parse, Origin};
     use std::path::Path;
 
     const HEAD: &str = "[mission]\nname = \"t\"\n";
@@ -464,7 +464,7 @@ mod tests {
     fn the_vehicle_base_layout_parses_with_paths_next_to_the_mission() {
         let path = Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/missions/vehicle-base.toml"
+            "/../missions/vehicle-base.toml"
         ));
         let m = load(Some(path)).expect("vehicle-base.toml is valid");
         let names: Vec<&str> = m.machines.iter().map(|m| m.name.as_str()).collect();

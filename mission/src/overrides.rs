@@ -13,7 +13,7 @@ use std::fmt;
 
 use toml_edit::{DocumentMut, InlineTable, Item, Table, TableLike, Value};
 
-use super::locate::{format_path, Seg};
+use oberon_app::mission::locate::{format_path, Seg};
 
 /// One `--set KEY=VALUE` as given.
 #[derive(Debug, Clone)]
@@ -274,8 +274,10 @@ mod tests {
         assert_eq!(format_path(&applied[1].path), "process[0].env.B");
         assert!(text.contains("B = 2 }"), "{text}");
         assert!(text.contains("args = [\"psd\"]\nenabled = false"), "{text}");
-        assert!(applied[0].covers(&super::super::locate::parse_path("process[1].enabled")));
-        assert!(!applied[0].covers(&super::super::locate::parse_path("process[1].name")));
+        assert!(applied[0].covers(&oberon_app::mission::locate::parse_path(
+            "process[1].enabled"
+        )));
+        assert!(!applied[0].covers(&oberon_app::mission::locate::parse_path("process[1].name")));
     }
 
     #[test]

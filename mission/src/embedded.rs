@@ -3,4 +3,4 @@
 //! (which checks their sections) do not import each other.
 
 /// The default mission: the thesis's pool trial.
-pub const POOL_TRIAL: &str = include_str!("../../../../../missions/pool-trial.toml");
+pub const POOL_TRIAL: &str = include_str!("../../missions/pool-trial.toml");
