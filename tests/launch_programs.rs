@@ -545,6 +545,28 @@ fn an_app_section_must_belong_to_a_process_and_the_app_checks_its_own_keys() {
     assert!(err.contains("watchdog: "), "the process is named: {err}");
 }
 
+/// The (name, app) of every process in `oberon status --json`.
+fn status_apps(hub: &str) -> Vec<(String, serde_json::Value)> {
+    let out = Command::new(OBERON)
+        .args(["status", "--json", "--hub", hub])
+        .env("RUST_LOG", "warn")
+        .output()
+        .expect("run oberon status");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    doc["processes"]
+        .as_array()
+        .expect("processes")
+        .iter()
+        .map(|p| {
+            (
+                p["name"].as_str().unwrap_or("").to_owned(),
+                p["app"].clone(),
+            )
+        })
+        .collect()
+}
+
 #[test]
 fn status_json_shows_every_app_s_health() {
     let test_suite = mission("test-suite.toml");
@@ -553,24 +575,7 @@ fn status_json_shows_every_app_s_health() {
     // Every process reports once a second; give a slow machine a few tries.
     let mut last = String::new();
     for _ in 0..10 {
-        let out = Command::new(OBERON)
-            .args(["status", "--json", "--hub", &l.hub])
-            .env("RUST_LOG", "warn")
-            .output()
-            .expect("run oberon status");
-        assert!(out.status.success(), "{}", text(&out.stderr));
-        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
-        let apps: Vec<(String, serde_json::Value)> = doc["processes"]
-            .as_array()
-            .expect("processes")
-            .iter()
-            .map(|p| {
-                (
-                    p["name"].as_str().unwrap_or("").to_owned(),
-                    p["app"].clone(),
-                )
-            })
-            .collect();
+        let apps = status_apps(&l.hub);
         let all = ["sim", "sampler", "vsi", "pid"].iter().all(|n| {
             apps.iter()
                 .any(|(name, app)| name == n && app["uptime"].as_f64().is_some_and(|t| t > 0.0))
@@ -582,4 +587,39 @@ fn status_json_shows_every_app_s_health() {
         std::thread::sleep(Duration::from_millis(500));
     }
     panic!("no APP_STATUS for every process in status --json: {last}");
+}
+
+#[test]
+fn status_json_shows_the_foxglove_server_s_health() {
+    // The test suite plus `oberon foxglove` on a free port.
+    let dir = Dir::new("foxglove-status");
+    let suite = std::fs::read_to_string(mission("test-suite.toml")).expect("test-suite.toml");
+    let file = dir.write(
+        "suite-foxglove.toml",
+        &format!(
+            "{suite}\n[[process]]\nname = \"foxglove\"\nargs = [\"foxglove\"]\nbackoff = 0.2\n\n\
+             [foxglove]\nlisten = \"127.0.0.1:0\"\n"
+        ),
+    );
+    let mut l = Launch::start(&[&file, "--duration", "30"]);
+    l.wait_vehicle();
+    l.wait_line("the Foxglove URL", Duration::from_secs(30), |l| {
+        l.contains("foxglove | foxglove: open ws://")
+    });
+    let mut last = String::new();
+    for _ in 0..20 {
+        let apps = status_apps(&l.hub);
+        // Its inbox takes everything on the bus: the vehicle's messages count.
+        let fox = apps.iter().find(|(name, app)| {
+            name == "foxglove"
+                && app["uptime"].as_f64().is_some_and(|t| t > 0.0)
+                && app["mail"].as_u64().is_some_and(|n| n > 0)
+        });
+        if fox.is_some() {
+            return;
+        }
+        last = format!("{apps:?}");
+        std::thread::sleep(Duration::from_millis(500));
+    }
+    panic!("no APP_STATUS with mail for foxglove in status --json: {last}");
 }

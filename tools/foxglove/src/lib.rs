@@ -6,13 +6,15 @@
 //! of a log with the same channels. The scene is computed in one place
 //! (`scene`) for both.
 //!
-//! It is a bus client like any other; it must not compute what the
+//! It is a bus client like any other, an app on the framework
+//! (oberon-app: one inbox, APP_STATUS once a second); it must not compute what the
 //! suite's processes own (no filtering, no control): the scene is a
 //! drawing of what is on the bus. Clients may publish PID_SETPOINT and
 //! PID_GAINS only, with the token. It must never let a client slow the
 //! bus side: each client has its own bounded queue and is dropped when it
 //! fills.
 
+mod app;
 mod bus;
 pub mod channels;
 pub mod export;
@@ -24,15 +26,12 @@ mod server;
 mod session;
 pub mod wire;
 
-use std::future::{Future, IntoFuture};
 use std::net::SocketAddr;
-use std::sync::Arc;
-use std::time::Duration;
 
-use oberon_client::{Comms, ConnectError, Options};
-use oberon_psd::{Auth, BoundedListener};
+use oberon_psd::Auth;
 use tokio::net::TcpListener;
-use tokio_util::sync::CancellationToken;
+
+pub use app::Foxglove;
 
 /// The default address: loopback, Foxglove's usual port.
 pub const DEFAULT_LISTEN: &str = "127.0.0.1:8765";
@@ -70,9 +69,9 @@ impl Default for Limits {
     }
 }
 
+/// `oberon foxglove`'s settings: the mission's `[foxglove]` and its flags.
 #[derive(Debug, Clone)]
-pub struct Config {
-    pub comms: Options,
+pub struct Settings {
     /// `HOST:PORT`; port 0 takes a free port.
     pub listen: String,
     /// The token clients must show to publish (and, off loopback, to
@@ -81,57 +80,50 @@ pub struct Config {
     pub limits: Limits,
 }
 
+/// Why the server cannot start (the app's error names the process).
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error(
-        "foxglove: refusing to listen on non-loopback {addr} without a token (give --token-file)"
-    )]
+    #[error("refusing to listen on non-loopback {addr} without a token (give --token-file)")]
     NeedsToken { addr: String },
-    #[error("foxglove: bad listen address {listen:?}")]
+    #[error("bad listen address {listen:?}: {source}")]
     Resolve {
         listen: String,
         #[source]
         source: std::io::Error,
     },
-    #[error("foxglove: cannot listen on {addr}")]
+    #[error("cannot listen on {addr}: {source}")]
     Bind {
         addr: String,
         #[source]
         source: std::io::Error,
     },
-    #[error(transparent)]
-    Connect(#[from] ConnectError),
-    #[error("foxglove: the WebSocket server failed")]
-    Serve(#[source] std::io::Error),
 }
 
-/// A server bound to its address and joined to the hub, not yet serving.
+/// The listening socket and the token guarding it.
 #[derive(Debug)]
-pub struct Foxglove {
+struct Bound {
     listener: TcpListener,
     addr: SocketAddr,
     auth: Auth,
-    comms: Comms,
-    limits: Limits,
 }
 
-impl Foxglove {
-    pub async fn bind(config: Config) -> Result<Foxglove, Error> {
-        let addrs: Vec<SocketAddr> = tokio::net::lookup_host(&config.listen)
+impl Settings {
+    async fn bind(&self) -> Result<Bound, Error> {
+        let addrs: Vec<SocketAddr> = tokio::net::lookup_host(&self.listen)
             .await
             .map_err(|source| Error::Resolve {
-                listen: config.listen.clone(),
+                listen: self.listen.clone(),
                 source,
             })?
             .collect();
         let Some(&first) = addrs.first() else {
             return Err(Error::Resolve {
-                listen: config.listen.clone(),
+                listen: self.listen.clone(),
                 source: std::io::Error::other("resolves to no address"),
             });
         };
-        let auth = Auth::new(config.token, &addrs).ok_or_else(|| Error::NeedsToken {
-            addr: config.listen.clone(),
+        let auth = Auth::new(self.token.clone(), &addrs).ok_or_else(|| Error::NeedsToken {
+            addr: self.listen.clone(),
         })?;
         let bind_err = |source| Error::Bind {
             addr: first.to_string(),
@@ -139,66 +131,23 @@ impl Foxglove {
         };
         let listener = TcpListener::bind(first).await.map_err(bind_err)?;
         let addr = listener.local_addr().map_err(bind_err)?;
-        // The bus side must not drop frames before the router sees them.
-        let comms = Comms::connect(config.comms.queue(1 << 14, 64 << 20)).await?;
-        Ok(Foxglove {
+        Ok(Bound {
             listener,
             addr,
             auth,
-            comms,
-            limits: config.limits,
         })
     }
+}
 
-    pub fn local_addr(&self) -> SocketAddr {
-        self.addr
+/// The URL to paste into Foxglove (Open connection -> Foxglove WebSocket).
+fn url(addr: SocketAddr, auth: &Auth) -> String {
+    let mut shown = addr;
+    if shown.ip().is_unspecified() {
+        shown.set_ip(if shown.is_ipv4() {
+            std::net::Ipv4Addr::LOCALHOST.into()
+        } else {
+            std::net::Ipv6Addr::LOCALHOST.into()
+        });
     }
-
-    /// The URL to paste into Foxglove (Open connection -> Foxglove WebSocket).
-    pub fn url(&self) -> String {
-        let mut shown = self.addr;
-        if shown.ip().is_unspecified() {
-            shown.set_ip(if shown.is_ipv4() {
-                std::net::Ipv4Addr::LOCALHOST.into()
-            } else {
-                std::net::Ipv6Addr::LOCALHOST.into()
-            });
-        }
-        format!("ws://{shown}/?token={}", self.auth.token())
-    }
-
-    /// Serves until `shutdown` completes.
-    pub async fn run(self, shutdown: impl Future<Output = ()>) -> Result<(), Error> {
-        let shared = Arc::new(router::Shared::new(self.limits));
-        let stop = CancellationToken::new();
-        let bus = tokio::spawn(bus::run(self.comms.clone(), shared.clone(), stop.clone()));
-        let app = server::App {
-            shared,
-            auth: self.auth,
-            comms: self.comms,
-            stop: stop.clone(),
-        };
-        let service = server::router(app).into_make_service_with_connect_info::<oberon_psd::Peer>();
-        let listener = BoundedListener::new(self.listener, self.limits.connections);
-        let graceful = stop.clone();
-        let serve = axum::serve(listener, service)
-            .with_graceful_shutdown(async move { graceful.cancelled().await })
-            .into_future();
-        tokio::pin!(serve);
-        tokio::pin!(shutdown);
-        let result = tokio::select! {
-            r = &mut serve => r,
-            _ = &mut shutdown => {
-                tracing::info!("foxglove: stopping");
-                stop.cancel();
-                match tokio::time::timeout(Duration::from_secs(2), &mut serve).await {
-                    Ok(r) => r,
-                    Err(_) => Ok(()),
-                }
-            }
-        };
-        stop.cancel();
-        let _ = bus.await;
-        result.map_err(Error::Serve)
-    }
+    format!("ws://{shown}/?token={}", auth.token())
 }

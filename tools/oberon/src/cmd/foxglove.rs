@@ -3,28 +3,21 @@
 //! ADDR being the address it bound (with `:0`, the port it got); the
 //! launcher shows it with the `foxglove |` prefix and tests read it.
 
-use std::io::Write;
-use std::path::PathBuf;
-
 use clap::Args;
 
-use super::client_args::ClientArgs;
+use super::launch::{run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct FoxgloveArgs {
+    /// The hub, the bus name (default foxglove) and the mission whose
+    /// [foxglove] table to read (default: the embedded pool trial).
     #[command(flatten)]
-    pub client: ClientArgs,
+    pub common: VehicleArgs,
     /// Where to serve (default: the mission's [foxglove].listen, else
     /// 127.0.0.1:8765; port 0 takes a free port). Any address but loopback
     /// needs --token-file.
     #[arg(long)]
     pub listen: Option<String>,
-    /// Mission file whose [foxglove] table to read; default: the embedded pool trial.
-    #[arg(long, env = "OBERON_MISSION")]
-    pub mission: Option<PathBuf>,
-    /// Name on the bus.
-    #[arg(long, default_value = "foxglove")]
-    pub name: String,
     /// Connected Foxglove clients at most; one more is refused.
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub max_clients: u32,
@@ -40,42 +33,24 @@ pub struct FoxgloveArgs {
 }
 
 pub fn run(args: FoxgloveArgs) -> anyhow::Result<()> {
-    let _log = crate::logging::init(&args.name);
-    // One token for the suite: the hub's, when it has one, also guards
-    // publishing; without one (loopback only) a random one is made.
-    let token = super::read_token(args.client.token_file.as_ref())?;
-    let listen = match args.listen {
-        Some(l) => l,
-        None => {
-            super::launch::mission::load(args.mission.as_deref())?
-                .foxglove
+    run_builtin::<oberon_foxglove::Foxglove>(&args.common, "foxglove", |mission| {
+        // One token for the suite: the hub's, when it has one, also guards
+        // publishing; without one (loopback only) a random one is made.
+        let token = super::read_token(args.common.client.token_file.as_ref())?;
+        let limits = oberon_foxglove::Limits {
+            max_clients: args.max_clients as usize,
+            max_subscriptions: args.max_subscriptions as usize,
+            queue_messages: args.queue_messages as usize,
+            queue_bytes: (args.queue_mib as usize) << 20,
+            ..oberon_foxglove::Limits::default()
+        };
+        Ok(oberon_foxglove::Settings {
+            listen: args
                 .listen
-        }
-    };
-    let limits = oberon_foxglove::Limits {
-        max_clients: args.max_clients as usize,
-        max_subscriptions: args.max_subscriptions as usize,
-        queue_messages: args.queue_messages as usize,
-        queue_bytes: (args.queue_mib as usize) << 20,
-        ..oberon_foxglove::Limits::default()
-    };
-    let config = oberon_foxglove::Config {
-        comms: args.client.options(&args.name)?,
-        listen,
-        token,
-        limits,
-    };
-    crate::runtime::block_on(async move {
-        let server = oberon_foxglove::Foxglove::bind(config).await?;
-        let mut out = std::io::stdout().lock();
-        let _ = writeln!(
-            out,
-            "foxglove: open {} in Foxglove (Open connection -> Foxglove WebSocket)",
-            server.url()
-        );
-        let _ = out.flush();
-        drop(out);
-        server.run(crate::runtime::shutdown_signal()).await
-    })??;
-    Ok(())
+                .clone()
+                .unwrap_or_else(|| mission.foxglove.listen.clone()),
+            token,
+            limits,
+        })
+    })
 }
