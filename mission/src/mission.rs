@@ -145,9 +145,9 @@ struct Document {
     psd: PsdSettings,
     #[serde(default)]
     foxglove: FoxgloveSettings,
-    /// Read by `oberon gpf` itself; parsed here so a bad key fails at launch.
+    /// Read by `oberon gpf` itself; parsed and checked here so that a bad
+    /// key or value fails at launch.
     #[serde(default)]
-    #[allow(dead_code)]
     gpf: crate::gpf::MissionGpf,
     /// `[app.NAME]`: the section of a user's app started as `[[process]]`
     /// NAME; the app checks it itself when it starts (oberon-app).
@@ -336,6 +336,9 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     check_processes(&doc.process).map_err(|(k, m)| at(k, m))?;
     check_machines(&doc.machine).map_err(|(k, m)| at(k, m))?;
     check_app_sections(&doc.app, &doc.process).map_err(|(k, m)| at(k, m))?;
+    doc.gpf
+        .check()
+        .map_err(|(k, m)| at(format!("gpf.{k}"), m))?;
     let mut machines = doc.machine;
     // Paths in a mission are relative to the mission file.
     let base = match &origin {

@@ -148,7 +148,9 @@ impl Settings {
         rate("world_rate", self.world_rate)?;
         positive("command_timeout", self.command_timeout)?;
         rate("checkpoint_rate", self.checkpoint_rate)?;
-        positive("resume_wait_ms", self.resume_wait_ms)?;
+        // A wait the process turns into a Duration: bounded like every time.
+        oberon_protocol::units::check_seconds(self.resume_wait_ms / 1000.0, false)
+            .map_err(|e| bad("resume_wait_ms", format!("must be a time: {e}")))?;
         if !(self.resume_from.is_empty()
             || oberon_protocol::names::is_process_name(&self.resume_from))
         {
@@ -213,6 +215,17 @@ mod tests {
         for l in &w.landmarks {
             let r = ((l.x - 25.0).powi(2) + (l.y - 10.0).powi(2)).sqrt();
             assert!((5.0..5.6).contains(&r), "target {} at {r} m", l.id);
+        }
+    }
+
+    #[test]
+    fn a_resume_wait_too_long_for_a_duration_is_refused() {
+        for ms in [1e300, f64::INFINITY, f64::NAN, 0.0, -1.0] {
+            let s = Settings {
+                resume_wait_ms: ms,
+                ..Settings::default()
+            };
+            assert_eq!(s.validate().expect_err("invalid").key, "resume_wait_ms");
         }
     }
 

@@ -75,39 +75,28 @@ pub fn apply_mission_feed(cfg: &mut FeedConfig, m: &MissionGpf, file: &Path) -> 
 /// Applies a mission's `[gpf]` table to `cfg`.
 pub fn apply_mission(cfg: &mut OfflineConfig, m: &MissionGpf, file: &Path) -> anyhow::Result<()> {
     let bad = |key: &str, what: &str| anyhow::anyhow!("{}: [gpf] {key}: {what}", file.display());
+    // The same check the launcher makes when the mission loads.
+    m.check().map_err(|(key, what)| bad(key, &what))?;
     if let Some(l) = &m.labels {
-        cfg.association.labels = match l.as_str() {
-            "trust" => LabelPolicy::Trust,
-            "ignore" => LabelPolicy::Ignore,
-            _ => return Err(bad("labels", "must be \"trust\" or \"ignore\"")),
+        cfg.association.labels = if l == "ignore" {
+            LabelPolicy::Ignore
+        } else {
+            LabelPolicy::Trust
         };
     }
     if let Some(r) = &m.loop_rule {
-        cfg.gpf.loop_rule = match r.as_str() {
-            "cycle_basis" => LoopRule::CycleBasis,
-            "triangles" => LoopRule::Triangles,
-            _ => return Err(bad("loop_rule", "must be \"cycle_basis\" or \"triangles\"")),
+        cfg.gpf.loop_rule = if r == "triangles" {
+            LoopRule::Triangles
+        } else {
+            LoopRule::CycleBasis
         };
     }
     match (m.project_every, m.project_seconds) {
-        (Some(_), Some(_)) => {
-            return Err(bad(
-                "project_every",
-                "give project_every or project_seconds, not both",
-            ))
-        }
-        (Some(0), None) => return Err(bad("project_every", "must be at least 1")),
-        (Some(n), None) => cfg.gpf.schedule = SchedulePolicy::EveryObservations { n },
-        (None, Some(s)) if s > 0.0 && s.is_finite() => {
-            cfg.gpf.schedule = SchedulePolicy::EverySeconds { seconds: s }
-        }
-        (None, Some(_)) => return Err(bad("project_seconds", "must be > 0")),
+        (Some(n), _) => cfg.gpf.schedule = SchedulePolicy::EveryObservations { n },
+        (None, Some(seconds)) => cfg.gpf.schedule = SchedulePolicy::EverySeconds { seconds },
         (None, None) => {}
     }
     if let Some(s) = &m.seed {
-        if !(s.x.is_finite() && s.y.is_finite() && s.var.is_finite() && s.var >= 0.0) {
-            return Err(bad("seed", "x, y must be finite and var >= 0"));
-        }
         cfg.seed = SeedPolicy::Fixed {
             landmark: s.landmark,
             x: s.x,
@@ -115,16 +104,10 @@ pub fn apply_mission(cfg: &mut OfflineConfig, m: &MissionGpf, file: &Path) -> an
             var: s.var,
         };
     }
-    if let Some([x, y]) = m.start {
-        if !(x.is_finite() && y.is_finite()) {
-            return Err(bad("start", "must be finite"));
-        }
-        cfg.amf.x0 = [x, y];
+    if let Some(start) = m.start {
+        cfg.amf.x0 = start;
     }
     if let Some(s) = m.start_sigma {
-        if !(s > 0.0 && s.is_finite()) {
-            return Err(bad("start_sigma", "must be > 0"));
-        }
         cfg.amf.sigma0_xy = s;
     }
     Ok(())
