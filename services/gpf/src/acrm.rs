@@ -186,31 +186,6 @@ pub struct PairingRule {
     /// `None`: no limit.
     #[serde(default)]
     pub max_bridge_range: Option<f64>,
-    /// The odometry's correlated error over a long bridge ([`BridgeDrift`]); `None`:
-    /// the dead reckoning's own (white) covariance only.
-    #[serde(default)]
-    pub bridge_drift: Option<BridgeDrift>,
-}
-
-/// An odometry error correlated over tens of seconds (a commanded velocity that is off
-/// by a slowly varying few per cent): within `tau` of the bridge's start the dead
-/// reckoning's white covariance holds; beyond it a velocity error `sigma_v` adds
-/// `(sigma_v (dt - tau))^2 I`, growing with the square of the excess time, so a long
-/// bridge is weighted as the few tenths of a metre it can be off, while the short
-/// within-cluster bridges keep their weight.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BridgeDrift {
-    /// Correlation time: bridges shorter than this get nothing [s].
-    pub tau: f64,
-    /// Velocity error beyond `tau` [m/s].
-    pub sigma_v: f64,
-}
-
-impl BridgeDrift {
-    /// The extra variance per axis of a bridge `dt` seconds long [m^2].
-    pub fn variance(&self, dt: f64) -> f64 {
-        (self.sigma_v * (dt - self.tau).max(0.0)).powi(2)
-    }
 }
 
 fn yes() -> bool {
@@ -230,7 +205,6 @@ impl Default for PairingRule {
             bridge: true,
             max_bridge_gap: default_bridge_gap(),
             max_bridge_range: None,
-            bridge_drift: None,
         }
     }
 }
@@ -384,11 +358,7 @@ impl AcrmPairer {
                 self.candidate = None;
                 self.bridge_end = l.obs.t;
                 self.bridges += 1;
-                let mut z = bridged_observation(c.id, &c.obs, &a, l.id, &l.obs, &b)?;
-                if let Some(d) = self.rule.bridge_drift {
-                    z.R_r += Matrix2::identity() * d.variance(l.obs.t - c.obs.t);
-                }
-                out.push(z);
+                out.push(bridged_observation(c.id, &c.obs, &a, l.id, &l.obs, &b)?);
                 return Ok(());
             }
         }

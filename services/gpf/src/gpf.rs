@@ -75,13 +75,6 @@ impl Gpf {
                 "pairing.max_bridge_range must be > 0".into(),
             ));
         }
-        if cfg.pairing.bridge_drift.is_some_and(|d| {
-            !(d.tau >= 0.0 && d.tau.is_finite() && d.sigma_v >= 0.0 && d.sigma_v.is_finite())
-        }) {
-            return Err(GpfError::Config(
-                "pairing.bridge_drift: tau and sigma_v must be finite and >= 0".into(),
-            ));
-        }
         if !(cfg.rank_tol > 0.0 && cfg.rank_tol < 1.0) {
             return Err(GpfError::Config("rank_tol must be in (0, 1)".into()));
         }
