@@ -22,8 +22,8 @@ pub trait App: Sized {
     type Settings;
 
     /// Adjusts the connection before it is made (a larger queue at the hub
-    /// for an app that must not lose a burst, say).
-    fn options(options: Options) -> Options {
+    /// for an app that must not lose a burst, say), from its settings.
+    fn options(_settings: &Self::Settings, options: Options) -> Options {
         options
     }
 

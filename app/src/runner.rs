@@ -59,7 +59,7 @@ pub async fn run<A: App>(
 ) -> Result<(), AppError> {
     let name = setup.options.name.clone();
     let shutdown = crate::signal::arm(shutdown).await;
-    let comms = Comms::connect(A::options(setup.options)).await?;
+    let comms = Comms::connect(A::options(&settings, setup.options)).await?;
     let (events_tx, events_rx) = mpsc::channel(EVENT_QUEUE);
     let mut ctx = Context::new(name, comms.clone(), setup.clock, events_tx);
     let app = A::start(settings, &mut ctx).await?;

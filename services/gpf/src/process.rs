@@ -71,7 +71,7 @@ impl App for Gpf {
 
     /// A large queue at the hub (64 Ki frames, 64 MiB): a replay at full speed must not
     /// lose observations while a projection runs.
-    fn options(options: Options) -> Options {
+    fn options(_cfg: &FeedConfig, options: Options) -> Options {
         options.queue(65_536, 64 << 20)
     }
 

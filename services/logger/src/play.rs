@@ -1,21 +1,28 @@
-//! The playback process: re-send one or several logs through the hub under
-//! the original sources (a replay connection), with the original spacing,
-//! steered by keys (through [`PlayConfig::commands`]) and, with `remote`,
-//! by PLAYBACK_CONTROL messages; with a clock interval it publishes the
-//! log's time as PLAYBACK_CLOCK.
+//! The playback process, an app on the framework: re-send one or several
+//! logs through the hub under the original sources (a replay connection),
+//! with the original spacing, steered by keys (through
+//! [`PlayConfig::commands`]) and, with `remote`, by PLAYBACK_CONTROL
+//! messages; with a clock interval it publishes the log's time as
+//! PLAYBACK_CLOCK.
+//!
+//! The engine ([`crate::playback`]) keeps its own clock and paced send
+//! loop and runs as a task of the app; the framework gives the process
+//! its settings, signals, ticks for the status messages and APP_STATUS.
 //!
 //! Frames from `commhub` are never replayed (the live hub makes its own).
 //! Before sending, the hub's status is asked for: a logged source that is
 //! connected live is refused unless forced, so that nobody receives two
 //! vehicles at once by mistake.
 
+use std::any::Any;
 use std::collections::BTreeSet;
-use std::future::Future;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use oberon_client::{Comms, CommsEvent, Message, Options, RecvError, Subscription};
+use oberon_app::{App, AppError, Context, Mail, Tick, TickId};
+use oberon_client::{Comms, CommsEvent, Options};
 use oberon_protocol::payloads::{
     PlaybackClock, PlaybackCommand, PlaybackControl, PlaybackStatus, HUB_STATUS, PLAYBACK_CLOCK,
     PLAYBACK_CONTROL, PLAYBACK_STATUS,
@@ -27,15 +34,14 @@ use crate::playback::{self, Clock, Command, Controls, PlayOptions, Progress, Rea
 use crate::timeline::Timeline;
 use oberon_logfile::format::HUB_SOURCE;
 
-use crate::Error;
-
 /// How the playback process runs.
 #[derive(Debug)]
 pub struct PlayConfig {
-    /// Connection options; replay permission is set by [`run`].
-    pub opts: Options,
-    /// Log files and folders, played as one timeline.
-    pub files: Vec<PathBuf>,
+    /// The hub's address, for messages.
+    pub hub: String,
+    /// The logs, played as one timeline (opened before joining the hub, so
+    /// that a bad file is refused without one).
+    pub timeline: Timeline,
     pub play: PlayOptions,
     /// Replay even sources that are live on the hub.
     pub force: bool,
@@ -49,15 +55,30 @@ pub struct PlayConfig {
     pub progress: Arc<Mutex<Progress>>,
     pub status_interval: Duration,
     commands_tx: mpsc::UnboundedSender<Command>,
-    commands_rx: mpsc::UnboundedReceiver<Command>,
+    commands_rx: Option<mpsc::UnboundedReceiver<Command>>,
 }
 
 impl PlayConfig {
-    pub fn new(opts: Options, files: Vec<PathBuf>, play: PlayOptions) -> PlayConfig {
+    /// Opens the logs and files and folders `files`; refuses a start past
+    /// their end.
+    pub fn new(
+        hub: impl Into<String>,
+        files: &[PathBuf],
+        play: PlayOptions,
+    ) -> Result<PlayConfig, String> {
+        let timeline = Timeline::open(files).map_err(|e| e.to_string())?;
+        let length_s = timeline.end().saturating_sub(timeline.start()) as f64 / 1e9;
+        if play.start_s > length_s {
+            return Err(format!(
+                "--start {} s is past the end of {} ({length_s:.1} s long): nothing to play",
+                play.start_s,
+                timeline.describe()
+            ));
+        }
         let (commands_tx, commands_rx) = mpsc::unbounded_channel();
-        PlayConfig {
-            opts,
-            files,
+        Ok(PlayConfig {
+            hub: hub.into(),
+            timeline,
             play,
             force: false,
             paused: false,
@@ -66,8 +87,8 @@ impl PlayConfig {
             progress: Arc::default(),
             status_interval: Duration::from_secs(1),
             commands_tx,
-            commands_rx,
-        }
+            commands_rx: Some(commands_rx),
+        })
     }
 
     /// Where keys send their commands.
@@ -137,21 +158,11 @@ async fn live_processes(comms: &Comms) -> Result<BTreeSet<String>, String> {
         .map_err(|_| "no HUB_STATUS reply within 5 s".to_owned())?
 }
 
-/// The next PLAYBACK_CONTROL; never, without remote control.
-async fn next_control(
-    sub: &mut Option<Subscription<PlaybackControl>>,
-) -> Option<Result<Message<PlaybackControl>, RecvError>> {
-    match sub {
-        Some(s) => s.recv().await,
-        None => std::future::pending().await,
-    }
-}
-
 /// Refuses sources that are live on the hub unless forced.
-async fn refuse_live(comms: &Comms, cfg: &PlayConfig, timeline: &Timeline) -> Result<(), String> {
-    let process = cfg.opts.name.as_str();
+async fn refuse_live(comms: &Comms, cfg: &PlayConfig) -> Result<(), String> {
+    let process = comms.name();
     let live = live_processes(comms).await?;
-    let channels = timeline.channels();
+    let channels = cfg.timeline.channels();
     let clash: BTreeSet<&str> = channels
         .iter()
         .filter(|(n, s)| s != HUB_SOURCE && cfg.play.selection.matches(n, s))
@@ -167,132 +178,189 @@ async fn refuse_live(comms: &Comms, cfg: &PlayConfig, timeline: &Timeline) -> Re
         "{} {} live on the hub at {}: replaying would duplicate {}; stop {} or pass --force",
         names.join(", "),
         if one { "is" } else { "are" },
-        cfg.opts.hub,
+        cfg.hub,
         if one { "it" } else { "them" },
         if one { "it" } else { "them" },
     ))
 }
 
-/// Plays the logs until they end (or forever with looping) or `shutdown`.
-pub async fn run(cfg: PlayConfig, shutdown: impl Future<Output = ()>) -> Result<Progress, Error> {
-    let process = cfg.opts.name.clone();
-    let bus = |reason: String| Error::Bus {
-        process: process.clone(),
-        reason,
-    };
-    let timeline = Timeline::open(&cfg.files)?;
-    let (log_start, log_end) = (timeline.start(), timeline.end());
-    let length_s = log_end.saturating_sub(log_start) as f64 / 1e9;
-    if cfg.play.start_s > length_s {
-        return Err(Error::Nothing(format!(
-            "--start {} s is past the end of {} ({length_s:.1} s long): nothing to play",
-            cfg.play.start_s,
-            timeline.describe()
-        )));
+/// The engine task ended (an `on_event` item).
+struct Played(Result<Progress, String>);
+
+/// The playback process on the bus.
+#[derive(Debug)]
+pub struct Playback {
+    described: String,
+    progress: Arc<Mutex<Progress>>,
+    commands: mpsc::UnboundedSender<Command>,
+    clock: RealClock,
+    status_tick: TickId,
+    clock_tick: Option<TickId>,
+    engine: tokio::task::JoinHandle<()>,
+    watcher: tokio::task::JoinHandle<()>,
+    undelivered: Arc<AtomicU64>,
+}
+
+impl App for Playback {
+    type Settings = PlayConfig;
+
+    fn options(_cfg: &PlayConfig, options: Options) -> Options {
+        options.replay(true)
     }
-    let comms = Comms::connect(cfg.opts.clone().replay(true))
-        .await
-        .map_err(|e| bus(e.to_string()))?;
-    if !cfg.force {
-        refuse_live(&comms, &cfg, &timeline).await.map_err(&bus)?;
-    }
-    let mut controls_sub = None;
-    if cfg.remote {
-        let mut sub = comms.subscribe(&PLAYBACK_CONTROL);
-        sub.ready().await;
-        controls_sub = Some(sub);
-    }
-    let clock = RealClock::default();
-    let mut sink = CommsSink {
-        comms: comms.clone(),
-    };
-    let described = timeline.describe();
-    let open = |from: u64| Ok::<_, String>(timeline.records_from(from));
-    let PlayConfig {
-        play: play_opts,
-        commands_tx,
-        commands_rx,
-        paused,
-        progress,
-        status_interval,
-        clock_interval,
-        ..
-    } = cfg;
-    let play = playback::play(
-        &clock,
-        &mut sink,
-        &play_opts,
-        (log_start, log_end),
-        open,
-        Controls {
-            commands: Some(commands_rx),
-            paused,
-            progress: progress.clone(),
-        },
-        |p| tracing::warn!(file = %described, "{p}"),
-    );
-    tokio::pin!(play);
-    tokio::pin!(shutdown);
-    let mut tick = tokio::time::interval(status_interval);
-    let mut clock_tick = tokio::time::interval(clock_interval.unwrap_or(Duration::from_secs(3600)));
-    let mut events = comms.events();
-    let mut undelivered = 0u64;
-    let snapshot = || progress.lock().unwrap_or_else(|e| e.into_inner()).clone();
-    let status = |p: &Progress| PlaybackStatus {
-        file: described.clone(),
-        position_s: p.position_s,
-        duration_s: p.duration_s,
-        rate: p.rate,
-        paused: p.paused,
-        sent: p.sent,
-    };
-    let result = loop {
-        tokio::select! {
-            r = &mut play => break r,
-            _ = &mut shutdown => break Ok(snapshot()),
-            _ = tick.tick() => {
-                let _ = comms.publish(&PLAYBACK_STATUS, &status(&snapshot())).await;
-            }
-            _ = clock_tick.tick(), if clock_interval.is_some() => {
-                let p = snapshot();
-                let now = PlaybackClock {
-                    log_time: p.log_time_at(clock.now()),
-                    rate: p.rate,
-                    paused: p.paused,
-                };
-                let _ = comms.publish(&PLAYBACK_CLOCK, &now).await;
-            }
-            msg = next_control(&mut controls_sub) => match msg {
-                Some(Ok(m)) if m.value.target.is_empty() || m.value.target == process => {
-                    match command_of(&m.value) {
-                        Ok(c) => {
-                            tracing::info!(from = %m.header.source, "PLAYBACK_CONTROL {c:?}");
-                            let _ = commands_tx.send(c);
-                        }
-                        Err(e) => tracing::warn!(from = %m.header.source, "PLAYBACK_CONTROL {e}"),
-                    }
-                }
-                Some(Ok(_)) => {}
-                Some(Err(e)) => tracing::warn!("{e}"),
-                None => break Err("the hub closed the connection".to_owned()),
-            },
-            ev = events.recv() => {
-                if let Ok(CommsEvent::DeliveryError { dest, reason, .. }) = ev {
-                    undelivered += 1;
-                    if undelivered <= 3 {
-                        tracing::warn!(%dest, "not delivered: {reason}");
-                    }
-                }
-            }
+
+    async fn start(mut cfg: PlayConfig, ctx: &mut Context) -> Result<Self, AppError> {
+        let comms = ctx.comms().clone();
+        if !cfg.force {
+            refuse_live(&comms, &cfg).await.map_err(|e| ctx.fail(e))?;
         }
-    };
-    let progress = result.map_err(bus)?;
-    let _ = comms.publish(&PLAYBACK_STATUS, &status(&progress)).await;
-    comms.close().await;
-    if undelivered > 3 {
-        tracing::warn!(
-            "{undelivered} frames were not delivered (their destination is not connected)"
-        );
+        if cfg.remote {
+            ctx.subscribe(&PLAYBACK_CONTROL);
+        }
+        let status_tick = ctx.every(cfg.status_interval.as_secs_f64());
+        let clock_tick = cfg.clock_interval.map(|i| ctx.every(i.as_secs_f64()));
+        let timeline = cfg.timeline;
+        let (log_start, log_end) = (timeline.start(), timeline.end());
+        let described = timeline.describe();
+        let clock = RealClock::default();
+        let controls = Controls {
+            commands: cfg.commands_rx.take(),
+            paused: cfg.paused,
+            progress: cfg.progress.clone(),
+        };
+        let engine = {
+            let (clock, events, described) = (clock.clone(), ctx.events(), described.clone());
+            let mut sink = CommsSink {
+                comms: comms.clone(),
+            };
+            let opts = cfg.play.clone();
+            tokio::spawn(async move {
+                let open = |from: u64| Ok::<_, String>(timeline.records_from(from));
+                let r = playback::play(
+                    &clock,
+                    &mut sink,
+                    &opts,
+                    (log_start, log_end),
+                    open,
+                    controls,
+                    |p| tracing::warn!(file = %described, "{p}"),
+                )
+                .await;
+                let _ = events.send(Box::new(Played(r))).await;
+            })
+        };
+        let undelivered = Arc::new(AtomicU64::new(0));
+        let watcher = tokio::spawn(count_undelivered(comms.events(), undelivered.clone()));
+        Ok(Playback {
+            described,
+            progress: cfg.progress,
+            commands: cfg.commands_tx,
+            clock,
+            status_tick,
+            clock_tick,
+            engine,
+            watcher,
+            undelivered,
+        })
     }
-    Ok(progress)
+
+    async fn on_mail(&mut self, ctx: &mut Context, mail: &Mail) -> Result<(), AppError> {
+        let Some(control) = mail.get(&PLAYBACK_CONTROL) else {
+            return Ok(());
+        };
+        if !(control.target.is_empty() || control.target == ctx.name()) {
+            return Ok(());
+        }
+        match command_of(control) {
+            Ok(c) => {
+                tracing::info!(from = %mail.source(), "PLAYBACK_CONTROL {c:?}");
+                let _ = self.commands.send(c);
+            }
+            Err(e) => ctx.warn(format!("PLAYBACK_CONTROL from {}: {e}", mail.source())),
+        }
+        Ok(())
+    }
+
+    async fn on_tick(&mut self, ctx: &mut Context, tick: Tick) -> Result<(), AppError> {
+        let p = self.snapshot();
+        if tick.id == self.status_tick {
+            let _ = ctx.publish(&PLAYBACK_STATUS, &self.status(&p)).await;
+        } else if Some(tick.id) == self.clock_tick {
+            let now = PlaybackClock {
+                log_time: p.log_time_at(self.clock.now()),
+                rate: p.rate,
+                paused: p.paused,
+            };
+            let _ = ctx.publish(&PLAYBACK_CLOCK, &now).await;
+        }
+        Ok(())
+    }
+
+    async fn on_event(
+        &mut self,
+        ctx: &mut Context,
+        event: Box<dyn Any + Send>,
+    ) -> Result<(), AppError> {
+        let Ok(played) = event.downcast::<Played>() else {
+            return Ok(());
+        };
+        let progress = played.0.map_err(|e| ctx.fail(e))?;
+        *self.progress.lock().unwrap_or_else(|e| e.into_inner()) = progress;
+        ctx.stop();
+        Ok(())
+    }
+
+    async fn on_stop(&mut self, ctx: &mut Context) -> Result<(), AppError> {
+        // Ended by a signal: the engine stops where it is.
+        self.engine.abort();
+        self.watcher.abort();
+        let p = self.snapshot();
+        let _ = ctx.publish(&PLAYBACK_STATUS, &self.status(&p)).await;
+        let undelivered = self.undelivered.load(Ordering::Relaxed);
+        if undelivered > 3 {
+            tracing::warn!(
+                "{undelivered} frames were not delivered (their destination is not connected)"
+            );
+        }
+        Ok(())
+    }
+}
+
+impl Playback {
+    fn snapshot(&self) -> Progress {
+        self.progress
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    }
+
+    fn status(&self, p: &Progress) -> PlaybackStatus {
+        PlaybackStatus {
+            file: self.described.clone(),
+            position_s: p.position_s,
+            duration_s: p.duration_s,
+            rate: p.rate,
+            paused: p.paused,
+            sent: p.sent,
+        }
+    }
+}
+
+/// Counts frames the hub could not deliver (their destination is gone);
+/// the first few are logged.
+async fn count_undelivered(
+    mut events: tokio::sync::broadcast::Receiver<CommsEvent>,
+    count: Arc<AtomicU64>,
+) {
+    use tokio::sync::broadcast::error::RecvError;
+    loop {
+        match events.recv().await {
+            Ok(CommsEvent::DeliveryError { dest, reason, .. }) => {
+                if count.fetch_add(1, Ordering::Relaxed) < 3 {
+                    tracing::warn!(%dest, "not delivered: {reason}");
+                }
+            }
+            Ok(_) | Err(RecvError::Lagged(_)) => {}
+            Err(RecvError::Closed) => return,
+        }
+    }
 }

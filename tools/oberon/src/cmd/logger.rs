@@ -1,27 +1,23 @@
-//! `oberon logger`: the DataLogger process.
+//! `oberon logger`: the DataLogger process, on the App framework.
 
 use std::path::PathBuf;
 use std::time::Duration;
 
 use anyhow::Context;
 use clap::Args;
-use oberon_logger::logger::{self, LoggerConfig};
+use oberon_logger::logger::{self, Logger, LoggerSettings};
 
-use super::client_args::ClientArgs;
+use super::launch::{run_builtin, VehicleArgs};
 
 #[derive(Debug, Args)]
 pub struct LoggerArgs {
+    /// The hub, the name (`logger`) and the mission, stored in the log's
+    /// metadata.
     #[command(flatten)]
-    pub client: ClientArgs,
+    pub common: VehicleArgs,
     /// Directory for the log files (one per run, named by start time).
     #[arg(long, default_value = "logs")]
     pub log_dir: PathBuf,
-    /// Mission file to store in the log's metadata.
-    #[arg(long)]
-    pub mission: Option<PathBuf>,
-    /// Process name on the bus.
-    #[arg(long, default_value = "logger")]
-    pub name: String,
     /// Seconds between flushes: a SIGKILL loses at most this much.
     #[arg(long, default_value_t = 1.0)]
     pub flush_interval: f64,
@@ -68,36 +64,47 @@ pub fn parse_size(s: &str) -> Result<u64, String> {
 
 fn seconds(what: &str, s: f64) -> anyhow::Result<Duration> {
     let s = oberon_protocol::units::check_seconds(s, false)
-        .map_err(|e| anyhow::anyhow!("logger: {what} must be a time: {e}"))?;
+        .map_err(|e| anyhow::anyhow!("{what} must be a time: {e}"))?;
     Ok(Duration::from_secs_f64(s))
 }
 
-pub fn run(args: LoggerArgs) -> anyhow::Result<()> {
-    let _log = crate::logging::init(&args.name);
-    let mut cfg = LoggerConfig::new(args.client.options(&args.name)?, &args.log_dir);
-    if let Some(path) = &args.mission {
+/// The logger's settings from its flags (and the mission file's text).
+fn settings(args: &LoggerArgs) -> anyhow::Result<LoggerSettings> {
+    let mut s = LoggerSettings::new(&args.log_dir, &args.common.client.hub);
+    if let Some(path) = &args.common.mission {
         let text = std::fs::read_to_string(path)
-            .with_context(|| format!("logger: cannot read mission file {}", path.display()))?;
-        cfg.mission = Some((path.clone(), text));
+            .with_context(|| format!("cannot read mission file {}", path.display()))?;
+        s.mission = Some((path.clone(), text));
     }
-    cfg.flush_interval = seconds("--flush-interval", args.flush_interval)?;
-    let ping_timeout = seconds("--ping-timeout", args.ping_timeout)?;
+    s.flush_interval = seconds("--flush-interval", args.flush_interval)?;
+    s.ping_timeout = seconds("--ping-timeout", args.ping_timeout)?;
     anyhow::ensure!(
-        ping_timeout >= oberon_hub::MIN_PING_TIMEOUT,
-        "logger: --ping-timeout must be at least {} s (the hub pings every second), not {}",
+        s.ping_timeout >= oberon_hub::MIN_PING_TIMEOUT,
+        "--ping-timeout must be at least {} s (the hub pings every second), not {}",
         oberon_hub::MIN_PING_TIMEOUT.as_secs(),
         args.ping_timeout
     );
-    cfg.opts = cfg.opts.hub_ping_timeout(Some(ping_timeout));
-    cfg.rotate_bytes = args.rotate_size;
-    cfg.rotate_after = args
+    s.rotate_bytes = args.rotate_size;
+    s.rotate_after = args
         .rotate_after
-        .map(|s| seconds("--rotate-after", s))
+        .map(|v| seconds("--rotate-after", v))
         .transpose()?;
-    cfg.writer.chunk_size = args.chunk_size;
-    cfg.writer.compress = args.compression == "zstd";
-    cfg.writer.compression_level = args.zstd_level;
-    let summary = crate::runtime::block_on(logger::run(cfg, crate::runtime::shutdown_signal()))??;
+    s.writer.chunk_size = args.chunk_size;
+    s.writer.compress = args.compression == "zstd";
+    s.writer.compression_level = args.zstd_level;
+    Ok(s)
+}
+
+pub fn run(args: LoggerArgs) -> anyhow::Result<()> {
+    let mut summary = None;
+    run_builtin::<Logger>(&args.common, "logger", |_mission| {
+        let s = settings(&args)?;
+        summary = Some(s.summary.clone());
+        Ok(s)
+    })?;
+    let summary = summary
+        .map(|s| s.lock().unwrap_or_else(|e| e.into_inner()).clone())
+        .unwrap_or_default();
     for f in &summary.files {
         println!("{}", f.display());
     }

@@ -7,7 +7,8 @@ use std::time::Duration;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use oberon_logger::play::{self, PlayConfig};
+use oberon_app::Setup;
+use oberon_logger::play::{PlayConfig, Playback};
 use oberon_logger::playback::{Command, PlayOptions};
 use tokio::sync::mpsc::UnboundedSender;
 
@@ -183,7 +184,8 @@ pub fn run(args: PlayArgs) -> anyhow::Result<()> {
         restamp: !args.original_stamps,
         selection: args.filters.selection()?,
     };
-    let mut cfg = PlayConfig::new(args.client.options(&args.name)?, args.files.clone(), opts);
+    let mut cfg =
+        PlayConfig::new(&args.client.hub, &args.files, opts).map_err(anyhow::Error::msg)?;
     cfg.force = args.force;
     cfg.paused = args.paused;
     cfg.remote = args.remote;
@@ -209,15 +211,18 @@ pub fn run(args: PlayArgs) -> anyhow::Result<()> {
         [one] => one.display().to_string(),
         many => format!("{} files", many.len()),
     };
+    // Wall time: the playback's own pace comes from its engine's clock.
+    let setup = Setup::new(args.client.options(&args.name)?, 1.0);
+    let shown = progress.clone();
     let result = crate::runtime::block_on(async move {
-        let run = play::run(cfg, crate::runtime::shutdown_signal());
+        let run = oberon_app::run::<Playback>(setup, cfg, crate::runtime::shutdown_signal());
         tokio::pin!(run);
         let mut tick = tokio::time::interval(Duration::from_millis(100));
         loop {
             tokio::select! {
                 r = &mut run => break r,
                 _ = tick.tick() => {
-                    let p = progress.lock().unwrap_or_else(|e| e.into_inner()).clone();
+                    let p = shown.lock().unwrap_or_else(|e| e.into_inner()).clone();
                     if p.duration_s > 0.0 {
                         bar.set_position(((p.position_s / p.duration_s) * 1000.0).clamp(0.0, 1000.0) as u64);
                     }
@@ -231,7 +236,8 @@ pub fn run(args: PlayArgs) -> anyhow::Result<()> {
             }
         }
     })?;
-    let progress = result?;
+    result?;
+    let progress = progress.lock().unwrap_or_else(|e| e.into_inner()).clone();
     eprintln!("oberon play: {} messages from {files}", progress.sent);
     // Ended by a signal before anything was due is not an empty selection.
     anyhow::ensure!(
