@@ -5,9 +5,10 @@ use std::time::Duration;
 
 use anyhow::Context;
 use clap::Args;
+use oberon_app::Setup;
 use oberon_logger::logger::{self, Logger, LoggerSettings};
 
-use super::launch::{run_builtin, VehicleArgs};
+use super::launch::VehicleArgs;
 
 #[derive(Debug, Args)]
 pub struct LoggerArgs {
@@ -95,16 +96,22 @@ fn settings(args: &LoggerArgs) -> anyhow::Result<LoggerSettings> {
     Ok(s)
 }
 
+/// Unlike the other built-in processes the logger does not check the
+/// mission: it records the text as it is, and a mission it could refuse
+/// must not cost the log.
 pub fn run(args: LoggerArgs) -> anyhow::Result<()> {
-    let mut summary = None;
-    run_builtin::<Logger>(&args.common, "logger", |_mission| {
-        let s = settings(&args)?;
-        summary = Some(s.summary.clone());
-        Ok(s)
-    })?;
-    let summary = summary
-        .map(|s| s.lock().unwrap_or_else(|e| e.into_inner()).clone())
-        .unwrap_or_default();
+    let name = args.common.name_or("logger");
+    let _log = crate::logging::init(&name);
+    let settings = settings(&args).map_err(|e| anyhow::anyhow!("{name}: {e:#}"))?;
+    let summary = settings.summary.clone();
+    // Wall time: the logger has no ticks of its own.
+    let setup = Setup::new(args.common.client.options(&name)?, 1.0);
+    crate::runtime::block_on(oberon_app::run::<Logger>(
+        setup,
+        settings,
+        crate::runtime::shutdown_signal(),
+    ))??;
+    let summary = summary.lock().unwrap_or_else(|e| e.into_inner()).clone();
     for f in &summary.files {
         println!("{}", f.display());
     }
