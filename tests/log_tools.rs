@@ -10,7 +10,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
 use common::{run_oberon as oberon, text, within, Hub, Scratch};
-use oberon_logfile::{LogReader, LogWriter, WriterOptions};
+use oberon_logfile::{Compression, LogReader, LogWriter, WriterOptions};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::payloads::{Heading, LoggerStatus, HEADING};
 use oberon_protocol::{HeaderRef, Payload, Topic};
@@ -468,6 +468,63 @@ print(n)
         text(&py.stderr)
     );
     assert_eq!(text(&py.stdout).trim(), "500");
+}
+
+#[test]
+fn logs_of_every_compression_open_in_the_python_mcap_reader() {
+    let scratch = Scratch::new("log-compressions");
+    common::python_with("mcap.reader", "mcap");
+    let script = r#"
+import sys
+from mcap.reader import make_reader
+n = 0
+with open(sys.argv[1], "rb") as f:
+    for schema, channel, message in make_reader(f).iter_messages():
+        assert channel.topic == "HEADING", channel.topic
+        n += 1
+print(n)
+"#;
+    for compression in [Compression::Lz4, Compression::Zstd, Compression::None] {
+        let path = scratch.path(&format!("{compression:?}.mcap"));
+        let opts = WriterOptions {
+            chunk_size: 4096,
+            compression,
+            ..WriterOptions::default()
+        };
+        let mut w = LogWriter::create(&path, &opts).expect("create");
+        let sampler = HeaderRef {
+            name: "HEADING",
+            source: "sampler",
+            dest: None,
+            seq: 0,
+            stamp: 0,
+            schema: <Heading as Payload>::SCHEMA,
+        };
+        for i in 0..3000u64 {
+            let header = HeaderRef {
+                seq: i,
+                stamp: i,
+                ..sampler
+            };
+            let value = Heading {
+                heading: i as f64,
+                sigma: 0.0,
+            };
+            let frame = message_frame(&header, &value).expect("frame");
+            w.write_frame(1_000 + i, &frame).expect("write");
+        }
+        w.close().expect("close");
+        let py = Command::new("python3")
+            .args(["-c", script, path.to_str().expect("utf-8")])
+            .output()
+            .expect("python3");
+        assert!(
+            py.status.success(),
+            "the Python mcap reader failed on {compression:?}: {}",
+            text(&py.stderr)
+        );
+        assert_eq!(text(&py.stdout).trim(), "3000", "{compression:?}");
+    }
 }
 
 #[test]

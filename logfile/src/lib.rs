@@ -27,7 +27,7 @@ use std::path::Path;
 pub use filter::Selection;
 pub use gap::{Gap, SourceGap};
 pub use reader::{LogReader, LogRecord, Problem};
-pub use writer::{LogWriter, WriteStats, WriterOptions};
+pub use writer::{Compression, LogWriter, WriteStats, WriterOptions};
 
 /// Everything that can go wrong with a log file; each names the file or
 /// the line.

@@ -537,6 +537,7 @@ fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
         "" => data.into_owned(),
         "zstd" => zstd::bulk::decompress(&data, size)
             .map_err(|e| format!("zstd decompression failed: {e}"))?,
+        "lz4" => lz4_frame(&data, size)?,
         other => return Err(format!("compression {other:?} is not supported")),
     };
     if records.len() != size {
@@ -611,4 +612,17 @@ impl<R: Read + Seek> Iterator for LogReader<R> {
             }
         }
     }
+}
+
+/// An LZ4 frame (what MCAP's lz4 chunks hold), decompressed to at most
+/// `size` bytes and one more, so that a longer one is caught.
+fn lz4_frame(data: &[u8], size: usize) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let decoder = lz4::Decoder::new(data).map_err(|e| format!("lz4 decompression failed: {e}"))?;
+    let mut out = Vec::with_capacity(size);
+    decoder
+        .take(size as u64 + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| format!("lz4 decompression failed: {e}"))?;
+    Ok(out)
 }

@@ -22,15 +22,23 @@ use crate::format::{self, MESSAGE_ENCODING, META_GAP, PROFILE, SCHEMA_ENCODING};
 use crate::gap::{Gap, PendingGap};
 use crate::LogError;
 
+/// Chunk compression, as MCAP names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Compression {
+    None,
+    Zstd,
+    Lz4,
+}
+
 /// How a log is written.
 #[derive(Debug, Clone)]
 pub struct WriterOptions {
     /// Uncompressed bytes after which a chunk ends (besides each flush).
     pub chunk_size: u64,
-    /// zstd-compress chunks (the default); false stores them as they are,
-    /// which costs disk but keeps up with a faster flood.
-    pub compress: bool,
-    /// zstd level, 0 = the library default (3).
+    /// How chunks are compressed: lz4 (the default) keeps up with a faster
+    /// flood than zstd, which makes smaller files; none costs disk.
+    pub compression: Compression,
+    /// zstd level, 0 = the library default (3); lz4's is mcap's own.
     pub compression_level: u32,
     /// zstd worker threads; 0 compresses on the writing thread.
     pub compression_threads: u32,
@@ -40,7 +48,7 @@ impl Default for WriterOptions {
     fn default() -> Self {
         WriterOptions {
             chunk_size: 1024 * 1024,
-            compress: true,
+            compression: Compression::Lz4,
             compression_level: 0,
             compression_threads: 0,
         }
@@ -180,7 +188,11 @@ impl<W: Write + Seek> LogWriter<W> {
                 format::WRITER_VERSION,
                 mcap::VERSION
             ))
-            .compression(opts.compress.then_some(mcap::Compression::Zstd))
+            .compression(match opts.compression {
+                Compression::None => None,
+                Compression::Zstd => Some(mcap::Compression::Zstd),
+                Compression::Lz4 => Some(mcap::Compression::Lz4),
+            })
             .compression_level(opts.compression_level)
             .compression_threads(opts.compression_threads)
             .chunk_size(Some(opts.chunk_size))

@@ -5,7 +5,7 @@ mod support;
 use std::io::Cursor;
 use std::path::Path;
 
-use oberon_logfile::{LogReader, LogWriter, WriterOptions};
+use oberon_logfile::{Compression, LogReader, LogWriter, WriterOptions};
 use support::{frames, log_bytes};
 
 #[test]
@@ -22,6 +22,33 @@ fn every_frame_comes_back_exactly() {
         .map(|(t, f)| (*t, f.as_bytes().to_vec()))
         .collect();
     assert_eq!(out, want);
+}
+
+#[test]
+fn every_compression_reads_back_exactly() {
+    let input = frames(1000);
+    for compression in [Compression::None, Compression::Zstd, Compression::Lz4] {
+        let opts = WriterOptions {
+            chunk_size: 4096,
+            compression,
+            ..WriterOptions::default()
+        };
+        let mut w =
+            LogWriter::new(Cursor::new(Vec::new()), Path::new("mem.mcap"), &opts).expect("writer");
+        for (t, f) in &input {
+            w.write_frame(*t, f).expect("write");
+        }
+        let (_, out) = w.finish().expect("finish");
+        let bytes = out.into_inner();
+        let back: Vec<Vec<u8>> = LogReader::from_bytes(&bytes)
+            .expect("reader")
+            .map(|r| r.expect("undamaged").frame.as_bytes().to_vec())
+            .collect();
+        assert_eq!(back.len(), input.len(), "{compression:?}");
+        for (b, (_, f)) in back.iter().zip(&input) {
+            assert_eq!(b.as_slice(), f.as_bytes(), "{compression:?}");
+        }
+    }
 }
 
 #[test]

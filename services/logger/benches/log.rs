@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use oberon_logfile::{LogReader, LogWriter, WriterOptions};
+use oberon_logfile::{Compression, LogReader, LogWriter, WriterOptions};
 use oberon_logger::playback::{play, Controls, PlayOptions, Progress, RealClock, Sink};
 use oberon_protocol::frame::message_frame;
 use oberon_protocol::{Frame, HeaderRef, Payload};
@@ -76,9 +76,14 @@ fn writer(c: &mut Criterion) {
     let fs = frames(200_000, 60);
     let path = scratch("settings");
     g.throughput(Throughput::Elements(fs.len() as u64));
-    for (label, compress, level) in [("none", false, 0), ("zstd-1", true, 1), ("zstd-3", true, 3)] {
+    for (label, compression, level) in [
+        ("none", Compression::None, 0),
+        ("lz4", Compression::Lz4, 0),
+        ("zstd-1", Compression::Zstd, 1),
+        ("zstd-3", Compression::Zstd, 3),
+    ] {
         let opts = WriterOptions {
-            compress,
+            compression,
             compression_level: level,
             ..WriterOptions::default()
         };

@@ -4,8 +4,10 @@
 //! commands, flushes and publishes LOGGER_STATUS on wall time.
 //!
 //! It is not the framework's inbox: the framework hands an app one frame
-//! per call, which at the hub's full rate costs more than the logger can
-//! spend per frame (measured: see docs/logging.md).
+//! per call (a select over five sources, a header decode, two clock reads
+//! and a span each), where this path wakes once per batch of up to 1024;
+//! at the hub's full rate the logger has well under a microsecond per
+//! frame for everything. (Not measured side by side yet.)
 
 use std::sync::atomic::Ordering;
 use std::sync::Arc;

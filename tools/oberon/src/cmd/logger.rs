@@ -6,6 +6,7 @@ use std::time::Duration;
 use anyhow::Context;
 use clap::Args;
 use oberon_app::Setup;
+use oberon_logfile::Compression;
 use oberon_logger::logger::{self, Logger, LoggerSettings};
 
 use super::launch::VehicleArgs;
@@ -31,8 +32,9 @@ pub struct LoggerArgs {
     /// Uncompressed bytes per chunk (e.g. 1M).
     #[arg(long, value_parser = parse_size, default_value = "1M")]
     pub chunk_size: u64,
-    /// Chunk compression: zstd, or none (faster to write, larger files).
-    #[arg(long, default_value = "zstd", value_parser = ["zstd", "none"])]
+    /// Chunk compression: lz4 (keeps up with the hub's full rate), zstd
+    /// (smaller files, slower to write), or none (larger files).
+    #[arg(long, default_value = "lz4", value_parser = ["lz4", "zstd", "none"])]
     pub compression: String,
     /// Seconds the hub may hear nothing from the logger before it closes
     /// the link and discards the logger's queue: a shorter stall (SIGSTOP,
@@ -91,7 +93,11 @@ fn settings(args: &LoggerArgs) -> anyhow::Result<LoggerSettings> {
         .map(|v| seconds("--rotate-after", v))
         .transpose()?;
     s.writer.chunk_size = args.chunk_size;
-    s.writer.compress = args.compression == "zstd";
+    s.writer.compression = match args.compression.as_str() {
+        "zstd" => Compression::Zstd,
+        "none" => Compression::None,
+        _ => Compression::Lz4,
+    };
     s.writer.compression_level = args.zstd_level;
     Ok(s)
 }
