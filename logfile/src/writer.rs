@@ -35,8 +35,8 @@ pub enum Compression {
 pub struct WriterOptions {
     /// Uncompressed bytes after which a chunk ends (besides each flush).
     pub chunk_size: u64,
-    /// How chunks are compressed: lz4 (the default) keeps up with a faster
-    /// flood than zstd, which makes smaller files; none costs disk.
+    /// How chunks are compressed: zstd (the default) makes the smallest
+    /// files, lz4 is faster to write, none costs disk.
     pub compression: Compression,
     /// zstd level, 0 = the library default (3); lz4's is mcap's own.
     pub compression_level: u32,
@@ -48,7 +48,7 @@ impl Default for WriterOptions {
     fn default() -> Self {
         WriterOptions {
             chunk_size: 1024 * 1024,
-            compression: Compression::Lz4,
+            compression: Compression::Zstd,
             compression_level: 0,
             compression_threads: 0,
         }

@@ -32,9 +32,9 @@ pub struct LoggerArgs {
     /// Uncompressed bytes per chunk (e.g. 1M).
     #[arg(long, value_parser = parse_size, default_value = "1M")]
     pub chunk_size: u64,
-    /// Chunk compression: lz4 (keeps up with the hub's full rate), zstd
-    /// (smaller files, slower to write), or none (larger files).
-    #[arg(long, default_value = "lz4", value_parser = ["lz4", "zstd", "none"])]
+    /// Chunk compression: zstd (smallest files), lz4 (faster to write), or
+    /// none (largest files).
+    #[arg(long, default_value = "zstd", value_parser = ["zstd", "lz4", "none"])]
     pub compression: String,
     /// Seconds the hub may hear nothing from the logger before it closes
     /// the link and discards the logger's queue: a shorter stall (SIGSTOP,
@@ -94,9 +94,9 @@ fn settings(args: &LoggerArgs) -> anyhow::Result<LoggerSettings> {
         .transpose()?;
     s.writer.chunk_size = args.chunk_size;
     s.writer.compression = match args.compression.as_str() {
-        "zstd" => Compression::Zstd,
+        "lz4" => Compression::Lz4,
         "none" => Compression::None,
-        _ => Compression::Lz4,
+        _ => Compression::Zstd,
     };
     s.writer.compression_level = args.zstd_level;
     Ok(s)
