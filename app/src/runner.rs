@@ -81,7 +81,7 @@ pub async fn run<A: App>(
 ) -> Result<(), AppError> {
     let name = setup.options.name.clone();
     let shutdown = crate::signal::arm(shutdown).await;
-    let comms = Comms::connect(A::options(setup.options)).await?;
+    let comms = Comms::connect(A::options(&settings, setup.options)).await?;
     let follow = match setup.follow {
         Some(clock) => {
             tracing::info!(

@@ -56,7 +56,7 @@ impl oberon_app::App for Foxglove {
     type Settings = Settings;
 
     /// The bus side must not drop frames before the router sees them.
-    fn options(options: Options) -> Options {
+    fn options(_settings: &Settings, options: Options) -> Options {
         options.queue(1 << 14, 64 << 20)
     }
 
