@@ -2,8 +2,10 @@
 //! CMessages by broadcast and point to point through per-process filters,
 //! manages joins and leaves, and publishes its own status.
 //!
-//! One router task owns all routing state (`router.rs`); link tasks only
-//! read frames and write queues (`link.rs`). The hub decodes headers only
+//! All routing state is one router behind a lock (`router.rs`): a link's
+//! reader routes its own frames under it and writes to idle receivers;
+//! the event task handles joins, leaves, the bridge and the tick
+//! (`link.rs` reads and writes, `queue.rs` bounds every receiver). The hub decodes headers only
 //! and forwards frame bytes unchanged. It must not decode payloads.
 
 pub mod bridge;
@@ -220,10 +222,16 @@ impl Hub {
                 tracing::error!("{reason}");
             });
         }
-        let router =
-            router::Router::new(self.local_addr.to_string(), bridge_end, self.config.clone());
+        let router = Arc::new(std::sync::Mutex::new(router::Router::new(
+            self.local_addr.to_string(),
+            bridge_end,
+            self.config.clone(),
+        )));
         let gates = Arc::new(gates::Gates::default());
-        let router = router.run(events_rx, shutdown);
+        // A/B switch while measuring: the old hop to the router task.
+        let hop = std::env::var_os("OBERON_HUB_ROUTE_HOP").is_some();
+        let shared = router.clone();
+        let router = router::run(router, events_rx, shutdown);
         let accept = async {
             loop {
                 match self.listener.accept().await {
@@ -237,6 +245,8 @@ impl Hub {
                             events: events_tx.clone(),
                             budget: budget.clone(),
                             tls: self.tls.clone(),
+                            router: shared.clone(),
+                            hop,
                         };
                         tokio::spawn(link::serve(stream, context, pass));
                     }

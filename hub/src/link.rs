@@ -37,6 +37,9 @@ pub(crate) struct Context {
     pub events: mpsc::Sender<Event>,
     pub budget: Arc<Budget>,
     pub tls: Option<Arc<Acceptor>>,
+    pub router: crate::router::Shared,
+    /// Send frames to the event task instead of routing them here (A/B).
+    pub hop: bool,
 }
 
 pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
@@ -45,6 +48,8 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         events,
         budget,
         tls,
+        router,
+        hop,
     } = context;
     let deadline = Instant::now() + HANDSHAKE_TIMEOUT;
     let address = stream
@@ -152,7 +157,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
                 queue.attach(direct);
             }
             tokio::select! {
-                r = read_loop(link, reader, &ping_timeout, &events) => r,
+                r = read_loop(link, reader, &ping_timeout, &events, (!hop).then_some(&router)) => r,
                 r = write_loop(&queue, &mut write_half) => (r, false),
             }
         }
@@ -210,25 +215,41 @@ async fn read_loop(
     mut reader: FrameReader<ReadSide>,
     ping_timeout: &AtomicU64,
     events: &mpsc::Sender<Event>,
+    inline: Option<&crate::router::Shared>,
 ) -> (String, bool) {
     loop {
-        let mut frames: Vec<Frame> = Vec::new();
-        let mut violation = None;
-        loop {
-            match reader.next_buffered() {
-                Ok(Some(frame)) => frames.push(frame),
-                Ok(None) => break,
+        if let Some(router) = inline {
+            let mut violation = None;
+            let frames = std::iter::from_fn(|| match reader.next_buffered() {
+                Ok(frame) => frame,
                 Err(e) => {
                     violation = Some(format!("malformed frame: {e}"));
-                    break;
+                    None
+                }
+            });
+            crate::router::lock(router).frames(link, frames);
+            if let Some(reason) = violation {
+                return (reason, true);
+            }
+        } else {
+            let mut frames: Vec<Frame> = Vec::new();
+            let mut violation = None;
+            loop {
+                match reader.next_buffered() {
+                    Ok(Some(frame)) => frames.push(frame),
+                    Ok(None) => break,
+                    Err(e) => {
+                        violation = Some(format!("malformed frame: {e}"));
+                        break;
+                    }
                 }
             }
-        }
-        if !frames.is_empty() && events.send(Event::Frames { link, frames }).await.is_err() {
-            return ("hub shutting down".into(), false);
-        }
-        if let Some(reason) = violation {
-            return (reason, true);
+            if !frames.is_empty() && events.send(Event::Frames { link, frames }).await.is_err() {
+                return ("hub shutting down".into(), false);
+            }
+            if let Some(reason) = violation {
+                return (reason, true);
+            }
         }
         let idle = Duration::from_millis(ping_timeout.load(Ordering::Relaxed));
         match reader.fill(idle).await {

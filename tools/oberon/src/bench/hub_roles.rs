@@ -11,7 +11,7 @@ use super::stats::{one_way_us, SinkReport, SINK_BATCH};
 use super::RoleArgs;
 
 /// Schema id of raw bench bytes (not a bincode type).
-const RAW: u32 = oberon_protocol::schema_id("bench-raw", 1);
+pub(crate) const RAW: u32 = oberon_protocol::schema_id("bench-raw", 1);
 
 pub(crate) fn ready() {
     println!("ready");
@@ -24,7 +24,7 @@ pub(crate) fn report<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
     Ok(())
 }
 
-async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result<Comms> {
+pub(crate) async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result<Comms> {
     let mut opts = Options::new(name, &args.hub)
         .reconnect(false)
         .outbox_bytes(4 << 20)
@@ -44,6 +44,7 @@ async fn connect(name: &str, args: &RoleArgs, big_queue: bool) -> anyhow::Result
 /// Answers every BENCH_PING with a BENCH_PONG carrying the same bytes.
 pub async fn echo(args: RoleArgs) -> anyhow::Result<()> {
     let comms = connect("bench-echo", &args, false).await?;
+    let _extra = super::scale::extra_filters(&comms, args.filters)?;
     let mut pings = comms.subscribe_raw("BENCH_*");
     pings.ready().await;
     ready();
@@ -62,6 +63,7 @@ pub async fn echo(args: RoleArgs) -> anyhow::Result<()> {
 /// Round trips of each size; prints one `{size, rtts}` record per size.
 pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
     let comms = connect("bench-ping", &args, false).await?;
+    let _extra = super::scale::extra_filters(&comms, args.filters)?;
     let mut pongs = comms.subscribe_raw("BENCH_PONG");
     pongs.ready().await;
     // Across a bridge the echo is known only once its token arrives: probe.
@@ -121,6 +123,7 @@ pub fn iterations_for(size: usize, base: usize) -> usize {
 pub async fn sink(args: RoleArgs) -> anyhow::Result<()> {
     let name = format!("bench-sink-{}", args.id);
     let comms = connect(&name, &args, true).await?;
+    let _extra = super::scale::extra_filters(&comms, args.filters)?;
     let mut data = comms.subscribe_raw("BENCH_*").from("bench-flood");
     data.ready().await;
     ready();
@@ -163,6 +166,7 @@ pub async fn sink(args: RoleArgs) -> anyhow::Result<()> {
 /// Publishes `count` messages of `size` bytes as fast as backpressure allows.
 pub async fn flood(args: RoleArgs) -> anyhow::Result<()> {
     let comms = connect("bench-flood", &args, false).await?;
+    let _extra = super::scale::extra_filters(&comms, args.filters)?;
     // Every sink must be reachable (across a bridge, routes take a moment).
     let mut ready = comms.subscribe_raw("BENCH_READY");
     ready.ready().await;

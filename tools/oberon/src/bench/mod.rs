@@ -2,8 +2,11 @@
 //! real client processes on loopback, with a bare zenoh peer pair measured
 //! in the same run as the baseline.
 
+mod floor;
 mod hub_roles;
 mod procs;
+mod scale;
+mod scale_plot;
 pub mod stats;
 mod tls_certs;
 mod zenoh_roles;
@@ -20,6 +23,9 @@ pub enum Pattern {
     Throughput,
     Fanout,
     All,
+    /// One pair's latency and throughput against N idle processes, K
+    /// names and F filters per process (not part of `all`).
+    Scale,
 }
 
 /// What to measure: through one hub, over bare zenoh (the baseline), or
@@ -77,6 +83,23 @@ pub struct BenchArgs {
     /// Receivers in the fan-out pattern.
     #[arg(long, default_value_t = 8)]
     pub subscribers: usize,
+    /// Latency: also run the same ping-pong through a minimal blocking
+    /// relay (in Rust, and its C twin when `cc` is present) and print each
+    /// transport's p50 and p99 over the floor's.
+    #[arg(long)]
+    pub floor: bool,
+    /// Scale: idle subscribed connections beside the measured pair.
+    #[arg(long, value_delimiter = ',', default_value = "0,10,100,1000")]
+    pub processes: Vec<usize>,
+    /// Scale: distinct names the hub is shown before the pair runs.
+    #[arg(long, value_delimiter = ',', default_value = "10,1000,100000")]
+    pub names: Vec<usize>,
+    /// Scale: filters every process holds.
+    #[arg(long, value_delimiter = ',', default_value = "1,10,100")]
+    pub filters: Vec<usize>,
+    /// Scale: write the figure here (SVG).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -91,6 +114,13 @@ pub enum Role {
     ZenohFlood,
     /// Publishes BENCH_TICK (payload: the tick number, u64 LE) at --rate Hz.
     Ticker,
+    /// The latency floor's blocking relay, echo and ping (floor.rs).
+    FloorRelay,
+    FloorEcho,
+    FloorPing,
+    /// `--peers` idle connections with `--filters` filters each over
+    /// `--count` names (bench scale).
+    Crowd,
 }
 
 /// A bench role, run by `oberon bench-role` in its own process.
@@ -122,6 +152,10 @@ pub struct RoleArgs {
     /// Ticks per second (ticker).
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
+    /// Filters the role holds (bench scale): the ones it needs, and as
+    /// many more that match nothing.
+    #[arg(long, default_value_t = 1)]
+    pub filters: usize,
     /// TLS to the hub, checked against this CA.
     #[arg(long)]
     pub tls_ca: Option<std::path::PathBuf>,
@@ -129,6 +163,12 @@ pub struct RoleArgs {
 
 pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("bench");
+    match args.role {
+        Role::FloorRelay => return floor::relay(args),
+        Role::FloorEcho => return floor::echo(args),
+        Role::FloorPing => return floor::ping(args),
+        _ => {}
+    }
     let needs_zenoh_runtime = args.zenoh_listen.is_some()
         || args.zenoh_connect.is_some()
         || matches!(
@@ -146,6 +186,10 @@ pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
             Role::ZenohSink => zenoh_roles::sink(args).await,
             Role::ZenohFlood => zenoh_roles::flood(args).await,
             Role::Ticker => hub_roles::ticker(args).await,
+            Role::Crowd => scale::crowd(args).await,
+            Role::FloorRelay | Role::FloorEcho | Role::FloorPing => {
+                unreachable!("blocking roles return above")
+            }
         }
     };
     if !needs_zenoh_runtime {
@@ -162,18 +206,27 @@ pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let _log = crate::logging::init("bench");
     let mut results = Vec::new();
+    let mut ratios = Vec::new();
     let patterns: &[Pattern] = match args.pattern {
         Pattern::All => &[Pattern::Latency, Pattern::Throughput, Pattern::Fanout],
         Pattern::Latency => &[Pattern::Latency],
         Pattern::Throughput => &[Pattern::Throughput],
         Pattern::Fanout => &[Pattern::Fanout],
+        Pattern::Scale => return run_scale(&args),
     };
     for &pattern in patterns {
         match pattern {
             Pattern::Latency => {
+                let mut ours = Vec::new();
                 for transport in args.transport.list() {
-                    results.extend(latency(&args, transport)?);
+                    ours.extend(latency(&args, transport, None)?);
                 }
+                if args.floor {
+                    let floors = floor_latency(&args)?;
+                    ratios = floor_ratios(&ours, &floors);
+                    ours.extend(floors);
+                }
+                results.extend(ours);
             }
             Pattern::Throughput | Pattern::Fanout => {
                 let subscribers = if pattern == Pattern::Fanout {
@@ -185,18 +238,108 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                     results.push(flood(&args, transport, subscribers)?);
                 }
             }
-            Pattern::All => {}
+            Pattern::All | Pattern::Scale => {}
         }
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "results": results }))?
-        );
+        let mut doc = serde_json::json!({ "results": results });
+        if args.floor {
+            doc["floor_ratios"] = serde_json::to_value(&ratios)?;
+        }
+        println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         print_table(&results);
+        print_ratios(&ratios);
     }
     Ok(())
+}
+
+fn run_scale(args: &BenchArgs) -> anyhow::Result<()> {
+    let results = scale::run(args)?;
+    if let Some(path) = &args.plot {
+        scale::plot(path, &results)?;
+        eprintln!("bench scale: wrote {}", path.display());
+    }
+    if args.json {
+        let doc = serde_json::json!({ "scale": results });
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else {
+        println!(
+            "{:<10} {:>6} {:>7} {:>4} {:>9} {:>9} {:>12} {:>6}",
+            "sweep", "N", "K", "F", "p50 us", "p99 us", "msgs/s", "lost"
+        );
+        for r in &results {
+            println!(
+                "{:<10} {:>6} {:>7} {:>4} {:>9.1} {:>9.1} {:>12.0} {:>6}",
+                r.sweep, r.processes, r.names, r.filters, r.p50_us, r.p99_us, r.msgs_per_s, r.lost
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The floor through the Rust relay, then through the C twin if `cc`
+/// builds it (in a directory removed afterwards).
+fn floor_latency(args: &BenchArgs) -> anyhow::Result<Vec<BenchResult>> {
+    let mut out = latency(args, "floor", None)?;
+    let dir = std::env::temp_dir().join(format!("oberon-bench-floor-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let c = floor::build_c_relay(&dir);
+    let result = match &c {
+        Some(exe) => latency(args, "floor-c", Some(exe)),
+        None => Ok(Vec::new()),
+    };
+    let _ = std::fs::remove_dir_all(&dir);
+    out.extend(result?);
+    Ok(out)
+}
+
+/// Each transport's p50 and p99 over the Rust floor's at the same size,
+/// and the C floor's over the Rust floor's (the twins should agree).
+fn floor_ratios(ours: &[BenchResult], floors: &[BenchResult]) -> Vec<FloorRatio> {
+    let mut out = Vec::new();
+    for f in floors.iter().filter(|f| f.transport == "floor") {
+        let rows = ours
+            .iter()
+            .chain(floors.iter().filter(|c| c.transport == "floor-c"));
+        for r in rows.filter(|r| r.size_bytes == f.size_bytes) {
+            if let (Some(p50), Some(p99), Some(f50), Some(f99)) =
+                (r.p50_us, r.p99_us, f.p50_us, f.p99_us)
+            {
+                out.push(FloorRatio {
+                    transport: r.transport.clone(),
+                    size_bytes: r.size_bytes,
+                    p50_over_floor: p50 / f50,
+                    p99_over_floor: p99 / f99,
+                });
+            }
+        }
+    }
+    out
+}
+
+#[derive(Debug, serde::Serialize)]
+struct FloorRatio {
+    transport: String,
+    size_bytes: usize,
+    p50_over_floor: f64,
+    p99_over_floor: f64,
+}
+
+fn print_ratios(ratios: &[FloorRatio]) {
+    if ratios.is_empty() {
+        return;
+    }
+    println!(
+        "\n{:<8} {:>8} {:>12} {:>12}",
+        "over floor", "bytes", "p50 ratio", "p99 ratio"
+    );
+    for r in ratios {
+        println!(
+            "{:<8} {:>8} {:>12.2} {:>12.2}",
+            r.transport, r.size_bytes, r.p50_over_floor, r.p99_over_floor
+        );
+    }
 }
 
 fn latency_record(transport: &str, line: &serde_json::Value) -> anyhow::Result<BenchResult> {
@@ -279,15 +422,25 @@ fn with_args<'a>(base: &'a [String], extra: &[&'a str]) -> Vec<&'a str> {
         .collect()
 }
 
-fn latency(args: &BenchArgs, transport: &str) -> anyhow::Result<Vec<BenchResult>> {
+fn latency(
+    args: &BenchArgs,
+    transport: &str,
+    c_relay: Option<&std::path::Path>,
+) -> anyhow::Result<Vec<BenchResult>> {
     let mut children = Children::default();
-    let (mut sender, mut receiver) = meeting_point(&mut children, transport)?;
+    let (mut sender, mut receiver) = if transport.starts_with("floor") {
+        let relay = vec!["--hub".into(), children.relay(c_relay)?];
+        (relay.clone(), relay)
+    } else {
+        meeting_point(&mut children, transport)?
+    };
     if transport == "comms" {
         // The echo starts first, so it is the one that listens.
         std::mem::swap(&mut sender, &mut receiver);
     }
     let (echo_role, ping_role) = match transport {
         "zenoh" => (Role::ZenohEcho, Role::ZenohPing),
+        "floor" | "floor-c" => (Role::FloorEcho, Role::FloorPing),
         _ => (Role::Echo, Role::Ping),
     };
     let echo = children.role(echo_role, &with_args(&receiver, &[]))?;

@@ -2,6 +2,7 @@
 //! stdout read line by line, all killed when the run ends.
 
 use std::io::{BufRead, BufReader, Lines};
+use std::path::Path;
 use std::process::{Child, ChildStdout, Command, Stdio};
 
 use anyhow::{bail, Context};
@@ -18,6 +19,12 @@ pub struct Children {
 impl Children {
     fn spawn(&mut self, label: String, args: &[&str]) -> anyhow::Result<usize> {
         let exe = std::env::current_exe().context("cannot find the oberon binary")?;
+        self.spawn_exe(label, &exe, args)
+    }
+
+    /// Every child is spawned here and none is pinned to a CPU: all
+    /// parties run with the affinity this process has.
+    fn spawn_exe(&mut self, label: String, exe: &Path, args: &[&str]) -> anyhow::Result<usize> {
         let mut child = Command::new(exe)
             .args(args)
             .env(
@@ -45,10 +52,24 @@ impl Children {
         let mut args = vec!["hub", "--listen", "127.0.0.1:0"];
         args.extend_from_slice(extra);
         let i = self.spawn("hub".into(), &args)?;
+        self.listening(i, "commhub listening on ")
+    }
+
+    /// Starts a floor relay, the `floor-relay` role or the C twin at
+    /// `exe`; returns its address.
+    pub fn relay(&mut self, exe: Option<&Path>) -> anyhow::Result<String> {
+        let i = match exe {
+            Some(exe) => self.spawn_exe("floor_relay.c".into(), exe, &[])?,
+            None => self.spawn("floor-relay".into(), &["bench-role", "floor-relay"])?,
+        };
+        self.listening(i, "relay listening on ")
+    }
+
+    fn listening(&mut self, i: usize, prefix: &str) -> anyhow::Result<String> {
         let line = self.next_line(i)?;
-        match line.strip_prefix("commhub listening on ") {
+        match line.strip_prefix(prefix) {
             Some(addr) => Ok(addr.trim().to_owned()),
-            None => bail!("unexpected hub output {line:?}"),
+            None => bail!("{}: unexpected output {line:?}", self.procs[i].0),
         }
     }
 
