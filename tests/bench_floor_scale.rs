@@ -9,7 +9,10 @@ use std::process::Command;
 use common::OBERON;
 
 fn oberon(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(OBERON).args(args).output().expect("run oberon");
+    let out = Command::new(OBERON)
+        .args(args)
+        .output()
+        .expect("run oberon");
     assert!(
         out.status.success(),
         "oberon {args:?}: {}",
