@@ -2,9 +2,10 @@
 //! CMessages by broadcast and point to point through per-process filters,
 //! manages joins and leaves, and publishes its own status.
 //!
-//! All routing state is one router behind a lock (`router.rs`): a link's
-//! reader routes its own frames under it and writes to idle receivers;
-//! the event task handles joins, leaves, the bridge and the tick
+//! All routing state is one router behind a lock (`router.rs`): the event
+//! task routes the links' frames and handles joins, leaves, the bridge and
+//! the tick; with OBERON_HUB_ROUTE_INLINE set (an experiment, see
+//! docs/performance.md) a link's reader routes its own frames under it
 //! (`link.rs` reads and writes, `queue.rs` bounds every receiver). The hub decodes headers only
 //! and forwards frame bytes unchanged. It must not decode payloads.
 
@@ -228,8 +229,9 @@ impl Hub {
             self.config.clone(),
         )));
         let gates = Arc::new(gates::Gates::default());
-        // A/B switch while measuring: the old hop to the router task.
-        let hop = std::env::var_os("OBERON_HUB_ROUTE_HOP").is_some();
+        // Routing in the reader is opt-in until tests/logger_stall.rs passes
+        // with it (it fails with it on, cause not yet found): the A/B switch.
+        let hop = std::env::var_os("OBERON_HUB_ROUTE_INLINE").is_none();
         let shared = router.clone();
         let router = router::run(router, events_rx, shutdown);
         let accept = async {

@@ -38,7 +38,8 @@ pub(crate) struct Context {
     pub budget: Arc<Budget>,
     pub tls: Option<Arc<Acceptor>>,
     pub router: crate::router::Shared,
-    /// Send frames to the event task instead of routing them here (A/B).
+    /// Send frames to the event task (the default) instead of routing them
+    /// here (OBERON_HUB_ROUTE_INLINE, the A/B).
     pub hop: bool,
 }
 

@@ -1,7 +1,7 @@
-//! The router: every routing table and counter, behind one lock. A link's
-//! reader routes the frames it read itself, under the lock (no hop to
-//! another task on the latency path); joins, leaves, the bridge's frames
-//! and the tick come through the event task (`run`). Nothing here waits
+//! The router: every routing table and counter, behind one lock. The
+//! event task (`run`) routes the links' frames and handles joins, leaves,
+//! the bridge and the tick; with OBERON_HUB_ROUTE_INLINE a link's reader
+//! routes its own frames under the lock instead (an experiment). Nothing here waits
 //! on a receiver, and the lock is never held across an await.
 
 use std::collections::VecDeque;
