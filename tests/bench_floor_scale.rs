@@ -54,7 +54,10 @@ fn floor_runs_the_same_ping_pong_through_both_relays_and_prints_the_ratios() {
             .collect();
         assert_eq!(rows.len(), 2, "{transport}: {results:?}");
         for r in rows {
-            let (p50, p99) = (r["p50_us"].as_f64().unwrap(), r["p99_us"].as_f64().unwrap());
+            let (p50, p99) = (
+                r["p50_us"].as_f64().expect("a number"),
+                r["p99_us"].as_f64().expect("a number"),
+            );
             assert!(p50 > 0.0 && p99 >= p50, "{r}");
         }
     }
@@ -65,7 +68,7 @@ fn floor_runs_the_same_ping_pong_through_both_relays_and_prints_the_ratios() {
                 .iter()
                 .find(|r| r["transport"] == *transport && r["size_bytes"] == size)
                 .unwrap_or_else(|| panic!("no {transport} {size} ratio in {ratios:?}"));
-            let p50 = r["p50_over_floor"].as_f64().unwrap();
+            let p50 = r["p50_over_floor"].as_f64().expect("a number");
             assert!(p50.is_finite() && p50 > 0.0, "{r}");
         }
     }
@@ -77,7 +80,7 @@ fn floor_runs_the_same_ping_pong_through_both_relays_and_prints_the_ratios() {
 #[test]
 fn scale_sweeps_each_factor_loses_nothing_and_draws_the_figure() {
     let dir = std::env::temp_dir().join(format!("oberon-scale-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::create_dir_all(&dir).expect("scratch dir");
     let svg = dir.join("scale.svg");
     let doc = oberon(&[
         "bench",
@@ -94,7 +97,7 @@ fn scale_sweeps_each_factor_loses_nothing_and_draws_the_figure() {
         "--count",
         "5000",
         "--plot",
-        svg.to_str().unwrap(),
+        svg.to_str().expect("utf-8 path"),
     ]);
     let rows = doc["scale"].as_array().expect("scale");
     // Two points per sweep; the base point (N=3, K=10, F=1) in each.
@@ -107,14 +110,14 @@ fn scale_sweeps_each_factor_loses_nothing_and_draws_the_figure() {
         let got: Vec<u64> = rows
             .iter()
             .filter(|r| r["sweep"] == sweep)
-            .map(|r| r[key].as_u64().unwrap())
+            .map(|r| r[key].as_u64().expect("a count"))
             .collect();
         assert_eq!(got, values, "{sweep}");
     }
     for r in rows {
         assert_eq!(r["lost"], 0, "lossless through one hub: {r}");
-        assert!(r["msgs_per_s"].as_f64().unwrap() > 0.0);
-        assert!(r["p99_us"].as_f64().unwrap() >= r["p50_us"].as_f64().unwrap());
+        assert!(r["msgs_per_s"].as_f64().expect("a number") > 0.0);
+        assert!(r["p99_us"].as_f64().expect("a number") >= r["p50_us"].as_f64().expect("a number"));
     }
     let figure = std::fs::read_to_string(&svg).expect("the figure");
     assert!(figure.contains("<svg") && figure.contains("throughput vs"));
