@@ -569,21 +569,41 @@ fn status_apps(hub: &str) -> Vec<(String, serde_json::Value)> {
 
 #[test]
 fn status_json_shows_every_app_s_health() {
-    let test_suite = mission("test-suite.toml");
-    let mut l = Launch::start(&[&test_suite, "--duration", "30"]);
+    // The default mission, every process of it, on free ports.
+    let dir = Dir::new("status-every-app");
+    let logs = dir.0.join("logs");
+    let logs = logs.to_str().expect("utf-8");
+    let mut l = Launch::start(&[
+        &mission("pool-trial.toml"),
+        "--duration",
+        "40",
+        "--log-dir",
+        logs,
+        "--set",
+        "psd.listen=127.0.0.1:0",
+        "--set",
+        "foxglove.listen=127.0.0.1:0",
+    ]);
     l.wait_vehicle();
+    let every = [
+        "logger", "sim", "sampler", "vsi", "pid", "sonar", "gpf", "psd", "foxglove",
+    ];
     // Every process reports once a second; give a slow machine a few tries.
     let mut last = String::new();
-    for _ in 0..10 {
+    for _ in 0..20 {
         let apps = status_apps(&l.hub);
-        let all = ["sim", "sampler", "vsi", "pid"].iter().all(|n| {
-            apps.iter()
-                .any(|(name, app)| name == n && app["uptime"].as_f64().is_some_and(|t| t > 0.0))
-        });
-        if all {
+        let missing: Vec<_> = every
+            .iter()
+            .filter(|n| {
+                !apps.iter().any(|(name, app)| {
+                    name == *n && app["uptime"].as_f64().is_some_and(|t| t > 0.0)
+                })
+            })
+            .collect();
+        if missing.is_empty() {
             return;
         }
-        last = format!("{apps:?}");
+        last = format!("missing {missing:?} in {apps:?}");
         std::thread::sleep(Duration::from_millis(500));
     }
     panic!("no APP_STATUS for every process in status --json: {last}");
