@@ -55,6 +55,7 @@ mod mail;
 pub mod mission;
 mod runner;
 pub mod signal;
+pub mod task;
 mod ticks;
 
 pub use app::App;

@@ -142,12 +142,7 @@ impl oberon_app::App for Foxglove {
         tracing::info!("foxglove: stopping");
         self.stop.cancel();
         // Clients are told to close; do not wait on one that hangs.
-        if tokio::time::timeout(CLOSE_WAIT, &mut self.server)
-            .await
-            .is_err()
-        {
-            self.server.abort();
-        }
+        oberon_app::task::finish_or_abort(&mut self.server, CLOSE_WAIT).await;
         Ok(())
     }
 }

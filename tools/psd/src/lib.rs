@@ -239,12 +239,7 @@ impl oberon_app::App for Psd {
         tracing::info!("stopping");
         let _ = self.stop.send(true);
         // Browsers are told to close; do not wait on one that hangs.
-        if tokio::time::timeout(CLOSE_WAIT, &mut self.server)
-            .await
-            .is_err()
-        {
-            self.server.abort();
-        }
+        oberon_app::task::finish_or_abort(&mut self.server, CLOSE_WAIT).await;
         self.link_events.abort();
         Ok(())
     }
