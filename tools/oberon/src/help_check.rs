@@ -5,10 +5,6 @@ use clap::CommandFactory;
 
 use crate::Cli;
 
-/// Commands whose files another task owns this session (`bench`: the
-/// hub-performance work); their missing help is listed to it instead.
-const ELSEWHERE: &[&str] = &["oberon bench"];
-
 /// `path: --flag` of every visible argument without help, in tree order.
 fn missing_help(cmd: &clap::Command, path: &str, out: &mut Vec<String>) {
     for arg in cmd.get_arguments() {
@@ -26,7 +22,7 @@ fn missing_help(cmd: &clap::Command, path: &str, out: &mut Vec<String>) {
     }
     for sub in cmd.get_subcommands() {
         let sub_path = format!("{path} {}", sub.get_name());
-        if !sub.is_hide_set() && !ELSEWHERE.contains(&sub_path.as_str()) {
+        if !sub.is_hide_set() {
             missing_help(sub, &sub_path, out);
         }
     }

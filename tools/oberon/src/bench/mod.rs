@@ -62,10 +62,12 @@ impl Transports {
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
+    /// What to measure: latency, throughput, fanout, all (the three), or scale.
     pub pattern: Pattern,
     /// Print `{"results": [...]}`.
     #[arg(long)]
     pub json: bool,
+    /// Which paths: hub, zenoh, bridge (hub -> zenoh -> hub), comms (Comms over zenoh), tls, both or all.
     #[arg(long, value_enum, default_value = "both")]
     pub transport: Transports,
     /// Messages per throughput or fan-out run.
