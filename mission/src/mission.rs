@@ -5,7 +5,8 @@
 //!
 //! Adding a process to a mission is one `[[process]]` table; giving it
 //! settings is one section here (a field of `Document` with its type) and
-//! one table in the file.
+//! one table in the file. `--set` overrides are written into the text
+//! first (`overrides`), so they are checked exactly as the file is.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -14,12 +15,12 @@ use oberon_protocol::units as bounds;
 use oberon_protocol::units::de as units;
 use serde::Deserialize;
 
-use super::embedded::POOL_TRIAL;
-use super::locate::{parse_path, path_at, span_of, Seg};
-use super::machine::{check_machines, is_host_port, resolve_paths, MachineSpec};
-use super::overrides::{self, Override, SetArg};
-use super::process_spec::check_processes;
-pub use super::process_spec::ProcessSpec;
+use crate::embedded::POOL_TRIAL;
+use crate::machine::{check_machines, is_host_port, resolve_paths, MachineSpec};
+use crate::overrides::{self, Override, SetArg};
+use crate::process_spec::check_processes;
+pub use crate::process_spec::ProcessSpec;
+use oberon_app::mission::locate::{parse_path, path_at, span_of, Seg};
 pub use oberon_app::mission::MissionError;
 use oberon_app::mission::{lines, unknown_field};
 
@@ -144,10 +145,10 @@ struct Document {
     psd: PsdSettings,
     #[serde(default)]
     foxglove: FoxgloveSettings,
-    /// Read by `oberon gpf` itself; parsed here so a bad key fails at launch.
+    /// Read by `oberon gpf` itself; parsed and checked here so that a bad
+    /// key or value fails at launch.
     #[serde(default)]
-    #[allow(dead_code)]
-    gpf: crate::cmd::gpf::MissionGpf,
+    gpf: crate::gpf::MissionGpf,
     /// `[app.NAME]`: the section of a user's app started as `[[process]]`
     /// NAME; the app checks it itself when it starts (oberon-app).
     #[serde(default)]
@@ -193,7 +194,12 @@ pub struct LaunchSettings {
     /// before the launcher warns that it never did; 0: no watch.
     pub join_timeout: f64,
     /// `[launch.tls]`: TLS on the hub's TCP link.
-    pub tls: Option<super::link_tls::LinkTls>,
+    pub tls: Option<crate::link_tls::LinkTls>,
+    /// The mission clock every process is handed as OBERON_CLOCK:
+    /// "mission" or "playback" (follow `oberon play --clock`); unset, a
+    /// process inherits the launcher's OBERON_CLOCK, if any. A process's
+    /// own `env` wins.
+    pub clock: Option<oberon_app::args::ClockSource>,
 }
 
 impl Default for LaunchSettings {
@@ -205,6 +211,7 @@ impl Default for LaunchSettings {
             hub: None,
             join_timeout: 10.0,
             tls: None,
+            clock: None,
         }
     }
 }
@@ -269,7 +276,6 @@ pub fn load_with(path: Option<&Path>, sets: &[SetArg]) -> Result<Mission, Missio
 }
 
 /// Parses and checks a mission text.
-#[cfg(test)]
 pub fn parse(text: &str, origin: Origin) -> Result<Mission, MissionError> {
     parse_with(text, origin, &[])
 }
@@ -336,6 +342,9 @@ pub fn parse_with(text: &str, origin: Origin, sets: &[SetArg]) -> Result<Mission
     check_processes(&doc.process).map_err(|(k, m)| at(k, m))?;
     check_machines(&doc.machine).map_err(|(k, m)| at(k, m))?;
     check_app_sections(&doc.app, &doc.process).map_err(|(k, m)| at(k, m))?;
+    doc.gpf
+        .check()
+        .map_err(|(k, m)| at(format!("gpf.{k}"), m))?;
     let mut machines = doc.machine;
     // Paths in a mission are relative to the mission file.
     let base = match &origin {
