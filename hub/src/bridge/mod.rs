@@ -160,7 +160,7 @@ async fn watch_peers(session: &zenoh::Session, config: &BridgeConfig) -> String 
     }
 }
 
-/// Declared publishers by key, so that a key is resolved once, not per frame.
+/// Declared publishers (and received keys) kept, so that a key is resolved once, not per frame.
 const PUBLISHERS_KEPT: usize = 4096;
 
 /// Frames the router queued for zenoh, put under their keys.
@@ -205,6 +205,30 @@ async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> 
     }
 }
 
+/// Received keys declared on this session, so that zenoh's router caches
+/// their data route: a key it has no declared resource for is matched
+/// against the whole key tree for every sample (zenoh 1.10 `get_data_route`).
+#[derive(Default)]
+struct DeclaredKeys(HashMap<String, zenoh::key_expr::KeyExpr<'static>>);
+
+impl DeclaredKeys {
+    async fn declare(&mut self, session: &zenoh::Session, key: &zenoh::key_expr::KeyExpr<'_>) {
+        if self.0.contains_key(key.as_str()) {
+            return;
+        }
+        if self.0.len() >= PUBLISHERS_KEPT {
+            self.0.clear();
+        }
+        match session.declare_keyexpr(key.clone().into_owned()).await {
+            Ok(declared) => {
+                self.0.insert(key.as_str().to_owned(), declared);
+            }
+            // Only the route cache is lost: the sample itself is routed anyway.
+            Err(e) => tracing::debug!("zenoh bridge: cannot declare {key}: {e}"),
+        }
+    }
+}
+
 /// Frames from other zenoh participants, handed to the router in batches.
 async fn inbound(
     session: &zenoh::Session,
@@ -220,6 +244,7 @@ async fn inbound(
         Ok(s) => s,
         Err(e) => return zerr("cannot subscribe", e),
     };
+    let mut declared = DeclaredKeys::default();
     loop {
         let Ok(first) = subscriber.recv_async().await else {
             return "zenoh bridge: subscriber closed".into();
@@ -230,6 +255,7 @@ async fn inbound(
             if sample.key_expr().as_str().contains("/alive/") {
                 continue;
             }
+            declared.declare(session, sample.key_expr()).await;
             let bytes = bytes::Bytes::from(sample.payload().to_bytes().into_owned());
             match Frame::from_wire(bytes, max_frame) {
                 Ok(frame) if !frame.is_control() => frames.push(frame),
