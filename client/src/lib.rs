@@ -32,7 +32,9 @@ pub mod stream;
 mod subscription;
 pub mod tls;
 mod zenoh_config;
+mod zenoh_declared;
 mod zenoh_link;
+mod zenoh_publishers;
 
 pub use error::{ConnectError, PublishError, RecvError};
 pub use inbox::Inbox;
@@ -44,6 +46,8 @@ pub use zenoh_config::{
     check_users_file, describe_security, read_password, zenoh_config, ZenohAuth, ZenohConfigError,
     ZenohNet, ZenohTls,
 };
+pub use zenoh_declared::DeclaredKeys;
+pub use zenoh_publishers::{PutError, ZenohPublishers};
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};

@@ -13,13 +13,14 @@ use std::time::Duration;
 
 use bytes::{Bytes, BytesMut};
 use tokio::sync::mpsc;
-use zenoh::qos::CongestionControl;
 use zenoh::sample::Locality;
 
 use crate::error::ConnectError;
 use crate::link::{dispatch, RouteCache};
 use crate::options::ZenohOptions;
 use crate::zenoh_config::{describe_security, zenoh_config, ZenohNet};
+use crate::zenoh_declared::DeclaredKeys;
+use crate::zenoh_publishers::{PutError, ZenohPublishers};
 use crate::Inner;
 use oberon_protocol::control::{Control, RefuseReason};
 use oberon_protocol::frame::{split_frame, Frame};
@@ -159,8 +160,11 @@ async fn subscribe(
         .allowed_origin(Locality::Remote)
         .await
         .map_err(|e| format!("zenoh: cannot subscribe to {key}: {e}"))?;
+    let session = session.clone();
     Ok(tokio::spawn(async move {
+        let mut declared = DeclaredKeys::default();
         while let Ok(sample) = subscriber.recv_async().await {
+            declared.declare(&session, sample.key_expr()).await;
             let bytes = Bytes::from(sample.payload().to_bytes().into_owned());
             match Frame::from_wire(bytes, max_frame) {
                 Ok(frame) if !frame.is_control() => {
@@ -187,6 +191,7 @@ async fn write_loop(
 ) -> String {
     let mut chunk = BytesMut::with_capacity(64 * 1024);
     let mut subscriptions: HashMap<u32, ForwardTask> = HashMap::new();
+    let mut publishers = ZenohPublishers::default();
     loop {
         if inner.outbox.take(&mut chunk).await.is_err() {
             return "closed by this process".into();
@@ -223,14 +228,9 @@ async fn write_loop(
                 }
                 continue;
             }
-            let Ok(h) = frame.header() else { continue };
-            let key = keys::message_key(domain, h.name, h.source, h.dest);
-            let put = session
-                .put(&key, zenoh::bytes::ZBytes::from(frame.into_bytes()))
-                .congestion_control(CongestionControl::Block)
-                .await;
-            if let Err(e) = put {
-                return format!("zenoh: put on {key} failed: {e}");
+            match publishers.put(session, domain, frame).await {
+                Ok(()) | Err(PutError::Header(_)) => {}
+                Err(e) => return format!("zenoh: {e}"),
             }
         }
         chunk.clear();

@@ -16,11 +16,10 @@ use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Duration;
 
-use oberon_client::{describe_security, zenoh_config, ZenohNet};
+use oberon_client::{describe_security, zenoh_config, ZenohNet, ZenohPublishers};
 pub use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_protocol::frame::Frame;
 use tokio::sync::mpsc;
-use zenoh::qos::CongestionControl;
 use zenoh::sample::{Locality, SampleKind};
 
 use crate::events::{BridgeCommand, Event, BRIDGE_LINK};
@@ -160,72 +159,23 @@ async fn watch_peers(session: &zenoh::Session, config: &BridgeConfig) -> String 
     }
 }
 
-/// Declared publishers (and received keys) kept, so that a key is resolved once, not per frame.
-const PUBLISHERS_KEPT: usize = 4096;
-
 /// Frames the router queued for zenoh, put under their keys.
 async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> String {
     let mut batch = Batch::default();
-    let mut publishers: HashMap<String, zenoh::pubsub::Publisher<'static>> = HashMap::new();
+    let mut publishers = ZenohPublishers::default();
     loop {
         if let Err(reason) = queue.take(&mut batch).await {
             return reason;
         }
         for bytes in batch.frames.drain(..) {
-            let Ok(frame) = Frame::from_wire(bytes.clone(), usize::MAX) else {
+            let Ok(frame) = Frame::from_wire(bytes, usize::MAX) else {
                 continue;
             };
-            let Ok(h) = frame.header() else { continue };
-            let key = keys::message_key(domain, h.name, h.source, h.dest);
-            if !publishers.contains_key(&key) {
-                if publishers.len() >= PUBLISHERS_KEPT {
-                    publishers.clear();
-                }
-                match session
-                    .declare_publisher(key.clone())
-                    .congestion_control(CongestionControl::Block)
-                    .await
-                {
-                    Ok(p) => {
-                        publishers.insert(key.clone(), p);
-                    }
-                    Err(e) => {
-                        tracing::warn!("zenoh bridge: no publisher for {key}: {e}");
-                        continue;
-                    }
-                }
-            }
-            if let Some(publisher) = publishers.get(&key) {
-                if let Err(e) = publisher.put(zenoh::bytes::ZBytes::from(bytes)).await {
-                    tracing::warn!("zenoh bridge: put on {key} failed: {e}");
-                }
+            if let Err(e) = publishers.put(session, domain, frame).await {
+                tracing::warn!("zenoh bridge: {e}");
             }
         }
         queue.written();
-    }
-}
-
-/// Received keys declared on this session, so that zenoh's router caches
-/// their data route: a key it has no declared resource for is matched
-/// against the whole key tree for every sample (zenoh 1.10 `get_data_route`).
-#[derive(Default)]
-struct DeclaredKeys(HashMap<String, zenoh::key_expr::KeyExpr<'static>>);
-
-impl DeclaredKeys {
-    async fn declare(&mut self, session: &zenoh::Session, key: &zenoh::key_expr::KeyExpr<'_>) {
-        if self.0.contains_key(key.as_str()) {
-            return;
-        }
-        if self.0.len() >= PUBLISHERS_KEPT {
-            self.0.clear();
-        }
-        match session.declare_keyexpr(key.clone().into_owned()).await {
-            Ok(declared) => {
-                self.0.insert(key.as_str().to_owned(), declared);
-            }
-            // Only the route cache is lost: the sample itself is routed anyway.
-            Err(e) => tracing::debug!("zenoh bridge: cannot declare {key}: {e}"),
-        }
     }
 }
 
@@ -244,7 +194,7 @@ async fn inbound(
         Ok(s) => s,
         Err(e) => return zerr("cannot subscribe", e),
     };
-    let mut declared = DeclaredKeys::default();
+    let mut declared = oberon_client::DeclaredKeys::default();
     loop {
         let Ok(first) = subscriber.recv_async().await else {
             return "zenoh bridge: subscriber closed".into();

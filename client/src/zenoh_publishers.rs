@@ -1,0 +1,73 @@
+//! zenoh publishers by key, declared on a key's first frame and kept, so
+//! that the per-frame path of the hub's bridge and of `Comms` over zenoh
+//! resolves a key once rather than on every put.
+
+use std::collections::hash_map::{Entry, HashMap};
+
+use oberon_protocol::frame::Frame;
+use oberon_protocol::zenoh_keys as keys;
+use zenoh::bytes::ZBytes;
+use zenoh::qos::CongestionControl;
+
+/// Publishers kept at most; past this the cache starts again (names and
+/// sources are few in practice; this bounds a pathological sender).
+const KEPT: usize = 4096;
+
+/// Puts whole wire frames under their keys (`oberon_protocol::zenoh_keys`).
+#[derive(Debug, Default)]
+pub struct ZenohPublishers {
+    by_key: HashMap<String, zenoh::pubsub::Publisher<'static>>,
+}
+
+/// A frame that could not be put, naming its key.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PutError {
+    #[error("no publisher for {key}: {reason}")]
+    Declare { key: String, reason: String },
+    #[error("put on {key} failed: {reason}")]
+    Put { key: String, reason: String },
+    #[error("frame without a readable header: {0}")]
+    Header(String),
+}
+
+impl ZenohPublishers {
+    /// Puts `frame` (a message frame, length prefix included) with Block
+    /// congestion control: zenoh holds the sender back rather than drop.
+    pub async fn put(
+        &mut self,
+        session: &zenoh::Session,
+        domain: &str,
+        frame: Frame,
+    ) -> Result<(), PutError> {
+        let key = {
+            let h = frame
+                .header()
+                .map_err(|e| PutError::Header(e.to_string()))?;
+            keys::message_key(domain, h.name, h.source, h.dest)
+        };
+        if self.by_key.len() >= KEPT && !self.by_key.contains_key(&key) {
+            self.by_key.clear();
+        }
+        let publisher = match self.by_key.entry(key) {
+            Entry::Occupied(known) => known.into_mut(),
+            Entry::Vacant(new) => {
+                let p = session
+                    .declare_publisher(new.key().clone())
+                    .congestion_control(CongestionControl::Block)
+                    .await
+                    .map_err(|e| PutError::Declare {
+                        key: new.key().clone(),
+                        reason: e.to_string(),
+                    })?;
+                new.insert(p)
+            }
+        };
+        publisher
+            .put(ZBytes::from(frame.into_bytes()))
+            .await
+            .map_err(|e| PutError::Put {
+                key: publisher.key_expr().to_string(),
+                reason: e.to_string(),
+            })
+    }
+}
