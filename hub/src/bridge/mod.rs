@@ -16,11 +16,10 @@ use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Duration;
 
-use oberon_client::{describe_security, zenoh_config, ZenohNet};
+use oberon_client::{describe_security, zenoh_config, ZenohNet, ZenohPublishers};
 pub use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_protocol::frame::Frame;
 use tokio::sync::mpsc;
-use zenoh::qos::CongestionControl;
 use zenoh::sample::{Locality, SampleKind};
 
 use crate::events::{BridgeCommand, Event, BRIDGE_LINK};
@@ -160,45 +159,20 @@ async fn watch_peers(session: &zenoh::Session, config: &BridgeConfig) -> String 
     }
 }
 
-/// Declared publishers by key, so that a key is resolved once, not per frame.
-const PUBLISHERS_KEPT: usize = 4096;
-
 /// Frames the router queued for zenoh, put under their keys.
 async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> String {
     let mut batch = Batch::default();
-    let mut publishers: HashMap<String, zenoh::pubsub::Publisher<'static>> = HashMap::new();
+    let mut publishers = ZenohPublishers::default();
     loop {
         if let Err(reason) = queue.take(&mut batch).await {
             return reason;
         }
         for bytes in batch.frames.drain(..) {
-            let Ok(frame) = Frame::from_wire(bytes.clone(), usize::MAX) else {
+            let Ok(frame) = Frame::from_wire(bytes, usize::MAX) else {
                 continue;
             };
-            let Ok(h) = frame.header() else { continue };
-            let key = keys::message_key(domain, h.name, h.source, h.dest);
-            if !publishers.contains_key(&key) {
-                if publishers.len() >= PUBLISHERS_KEPT {
-                    publishers.clear();
-                }
-                match session
-                    .declare_publisher(key.clone())
-                    .congestion_control(CongestionControl::Block)
-                    .await
-                {
-                    Ok(p) => {
-                        publishers.insert(key.clone(), p);
-                    }
-                    Err(e) => {
-                        tracing::warn!("zenoh bridge: no publisher for {key}: {e}");
-                        continue;
-                    }
-                }
-            }
-            if let Some(publisher) = publishers.get(&key) {
-                if let Err(e) = publisher.put(zenoh::bytes::ZBytes::from(bytes)).await {
-                    tracing::warn!("zenoh bridge: put on {key} failed: {e}");
-                }
+            if let Err(e) = publishers.put(session, domain, frame).await {
+                tracing::warn!("zenoh bridge: {e}");
             }
         }
         queue.written();
@@ -220,6 +194,7 @@ async fn inbound(
         Ok(s) => s,
         Err(e) => return zerr("cannot subscribe", e),
     };
+    let mut declared = oberon_client::DeclaredKeys::default();
     loop {
         let Ok(first) = subscriber.recv_async().await else {
             return "zenoh bridge: subscriber closed".into();
@@ -230,6 +205,7 @@ async fn inbound(
             if sample.key_expr().as_str().contains("/alive/") {
                 continue;
             }
+            declared.declare(session, sample.key_expr()).await;
             let bytes = bytes::Bytes::from(sample.payload().to_bytes().into_owned());
             match Frame::from_wire(bytes, max_frame) {
                 Ok(frame) if !frame.is_control() => frames.push(frame),
