@@ -296,7 +296,9 @@ impl<R: Read + Seek> LogReader<R> {
                 self.state.clean_end = true;
                 self.done = true;
             }
-            OP_FOOTER => self.done = true,
+            // Only the last record before the closing magic is the footer: a
+            // damaged opcode that reads as one must not end the reading quietly.
+            OP_FOOTER if len == 20 && next + 8 == self.len => self.done = true,
             OP_HEADER if start == 8 => self.pos = next,
             OP_MESSAGE_INDEX | OP_MESSAGE => {
                 // Small records; read and parse them so that a damaged

@@ -103,3 +103,21 @@ proptest! {
         }
     }
 }
+
+/// Found by `flips_are_skipped_never_invented`: a message index whose
+/// opcode 0x07 is flipped to 0x02 (the footer's) ended the reading quietly.
+#[test]
+fn an_opcode_damaged_into_the_footers_is_reported() {
+    let (want, bytes) = sample();
+    let mut damaged = bytes.clone();
+    let at = 43514 % damaged.len();
+    damaged[at] ^= 5;
+    let (got, bad) = read_all(&damaged).expect("opens");
+    assert!(is_subsequence(&got, want));
+    assert!(
+        got.len() == want.len() || bad >= 1,
+        "{} of {} read, no problem reported",
+        got.len(),
+        want.len()
+    );
+}
