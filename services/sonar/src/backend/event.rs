@@ -30,6 +30,26 @@ pub struct Events(pub EventSender);
 #[derive(Debug)]
 pub struct AppGone;
 
+/// How a back end's task ends early: its device or file failed, or the app
+/// is gone.
+#[derive(Debug)]
+pub enum Stop {
+    Failed(Error),
+    AppGone,
+}
+
+impl From<Error> for Stop {
+    fn from(e: Error) -> Stop {
+        Stop::Failed(e)
+    }
+}
+
+impl From<AppGone> for Stop {
+    fn from(_: AppGone) -> Stop {
+        Stop::AppGone
+    }
+}
+
 impl Events {
     pub async fn send(&self, event: DeviceEvent) -> Result<(), AppGone> {
         self.0.send(Box::new(event)).await.map_err(|_| AppGone)

@@ -27,7 +27,7 @@ use tokio::io::AsyncReadExt;
 use tokio::task::JoinHandle;
 use tokio::time::Instant;
 
-use super::event::{AppGone, DeviceEvent, Events};
+use super::event::{DeviceEvent, Events, Stop};
 use crate::angle::wrap_2pi;
 use crate::capture::Protocol;
 use crate::config::ScanConfig;
@@ -191,24 +191,6 @@ where
         } else {
             decoder.push(&buf[..n]);
         }
-    }
-}
-
-/// How playing ends early: the file failed, or the app is gone.
-enum Stop {
-    Failed(Error),
-    AppGone,
-}
-
-impl From<Error> for Stop {
-    fn from(e: Error) -> Stop {
-        Stop::Failed(e)
-    }
-}
-
-impl From<AppGone> for Stop {
-    fn from(_: AppGone) -> Stop {
-        Stop::AppGone
     }
 }
 

@@ -25,7 +25,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 use tokio::task::JoinHandle;
 use tokio::time::Instant;
 
-use super::event::{AppGone, DeviceEvent, Events};
+use super::event::{DeviceEvent, Events, Stop};
 use super::tty::Tty;
 use crate::angle::wrap_2pi;
 use crate::config::{SerialConfig, SonarConfig};
@@ -193,24 +193,6 @@ pub fn spawn(
             Err(Stop::AppGone) => {}
         }
     }))
-}
-
-/// How the host loop ends: the head or line failed, or the app is gone.
-enum Stop {
-    Failed(Error),
-    AppGone,
-}
-
-impl From<Error> for Stop {
-    fn from(e: Error) -> Stop {
-        Stop::Failed(e)
-    }
-}
-
-impl From<AppGone> for Stop {
-    fn from(_: AppGone) -> Stop {
-        Stop::AppGone
-    }
 }
 
 /// Sets the head up, then asks for ping after ping until the head stops
