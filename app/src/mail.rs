@@ -20,14 +20,7 @@ impl Mail {
     /// The header (name, source, stamp, seq), read from the frame.
     pub fn header(&self) -> HeaderRef<'_> {
         // The inbox only holds frames whose header decoded.
-        self.frame.header().unwrap_or(HeaderRef {
-            name: "",
-            source: "",
-            dest: None,
-            seq: 0,
-            stamp: 0,
-            schema: 0,
-        })
+        self.frame.header().unwrap_or(HeaderRef::NONE)
     }
 
     pub fn name(&self) -> &str {

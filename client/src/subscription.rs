@@ -42,14 +42,7 @@ pub struct RawMessage {
 impl RawMessage {
     pub fn header(&self) -> HeaderRef<'_> {
         // The reader only hands on frames whose header decoded.
-        self.frame.header().unwrap_or(HeaderRef {
-            name: "",
-            source: "",
-            dest: None,
-            seq: 0,
-            stamp: 0,
-            schema: 0,
-        })
+        self.frame.header().unwrap_or(HeaderRef::NONE)
     }
 
     pub fn payload(&self) -> &[u8] {

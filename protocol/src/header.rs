@@ -25,6 +25,19 @@ pub struct HeaderRef<'a> {
     pub schema: u32,
 }
 
+impl HeaderRef<'static> {
+    /// No header: what a frame whose header was checked on arrival reads as
+    /// should it not decode after all.
+    pub const NONE: HeaderRef<'static> = HeaderRef {
+        name: "",
+        source: "",
+        dest: None,
+        seq: 0,
+        stamp: 0,
+        schema: 0,
+    };
+}
+
 /// An owned header, for messages handed to application code.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Header {
