@@ -39,6 +39,7 @@
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
+use crate::bridge_window::BridgeWindow;
 use crate::error::GpfError;
 use crate::observation::{LandmarkId, VlmObservation};
 
@@ -186,6 +187,12 @@ pub struct PairingRule {
     /// `None`: no limit.
     #[serde(default)]
     pub max_bridge_range: Option<f64>,
+    /// A bridge whose end is first seen beyond `max_bridge_range` opens a
+    /// [`BridgeWindow`] instead of being skipped: every later observation of its two
+    /// landmarks is fused there until the end is seen within range (or the gap runs
+    /// out), and the window's estimate is the bridge.
+    #[serde(default)]
+    pub bridge_window: bool,
 }
 
 fn yes() -> bool {
@@ -205,6 +212,7 @@ impl Default for PairingRule {
             bridge: true,
             max_bridge_gap: default_bridge_gap(),
             max_bridge_range: None,
+            bridge_window: false,
         }
     }
 }
@@ -229,6 +237,8 @@ pub struct AcrmPairer {
     /// End time of the last bridge: the next one may not start before it.
     bridge_end: f64,
     bridges: u64,
+    /// The open bridge window, if any: its two landmarks' observations go there.
+    window: Option<BridgeWindow>,
 }
 
 impl AcrmPairer {
@@ -241,6 +251,7 @@ impl AcrmPairer {
             candidate: None,
             bridge_end: f64::NEG_INFINITY,
             bridges: 0,
+            window: None,
         }
     }
 
@@ -311,6 +322,9 @@ impl AcrmPairer {
             for l in left {
                 self.leftover(l, out)?;
             }
+            if self.windowed(id, &obs, odo, out)? {
+                return Ok(());
+            }
         }
         match self.rule.policy {
             PairingPolicy::Disjoint => {
@@ -345,7 +359,15 @@ impl AcrmPairer {
     /// admits it, else it becomes the candidate for the next bridge.
     fn leftover(&mut self, l: Pending, out: &mut Vec<AcrmObservation>) -> Result<(), GpfError> {
         let Some(b) = l.odo else { return Ok(()) };
-        if self.rule.max_bridge_range.is_some_and(|r| l.obs.range > r) {
+        let far = self.rule.max_bridge_range.is_some_and(|r| l.obs.range > r);
+        if self.window.is_some() {
+            if far {
+                return Ok(());
+            }
+            // a near observation of a third landmark: the window has what it has
+            self.close_window(out)?;
+        }
+        if far && !self.rule.bridge_window {
             return Ok(());
         }
         if let Some((c, a)) = self.candidate.and_then(|c| Some((c, c.odo?))) {
@@ -354,6 +376,13 @@ impl AcrmPairer {
                 && c.obs.t >= self.bridge_end
                 && l.obs.t >= c.obs.t
                 && l.obs.t - c.obs.t <= self.rule.max_bridge_gap;
+            if ok && far {
+                let mut w = BridgeWindow::open(c.id, &c.obs, a, l.id)?;
+                w.fuse(l.id, &l.obs, b)?;
+                self.candidate = None;
+                self.window = Some(w);
+                return Ok(());
+            }
             if ok {
                 self.candidate = None;
                 self.bridge_end = l.obs.t;
@@ -362,7 +391,50 @@ impl AcrmPairer {
                 return Ok(());
             }
         }
-        self.candidate = Some(l);
+        if !far {
+            self.candidate = Some(l);
+        }
+        Ok(())
+    }
+
+    /// Routes an observation of the open window's landmarks into it (closing it when
+    /// the end is seen within range or the gap has run out). True if it was taken.
+    fn windowed(
+        &mut self,
+        id: LandmarkId,
+        obs: &VlmObservation,
+        odo: Option<OdoMark>,
+        out: &mut Vec<AcrmObservation>,
+    ) -> Result<bool, GpfError> {
+        let Some(w) = self.window.as_mut() else {
+            return Ok(false);
+        };
+        if obs.t - w.start > self.rule.max_bridge_gap {
+            self.close_window(out)?;
+            return Ok(false);
+        }
+        let Some(mark) = odo else { return Ok(false) };
+        if id != w.a() && id != w.b() {
+            return Ok(false);
+        }
+        w.fuse(id, obs, mark)?;
+        let near = self.rule.max_bridge_range.is_none_or(|r| obs.range <= r);
+        if id == w.b() && near {
+            self.close_window(out)?;
+        }
+        Ok(true)
+    }
+
+    /// Closes the open window: its estimate is a bridge, and no later bridge may use
+    /// its odometry interval.
+    fn close_window(&mut self, out: &mut Vec<AcrmObservation>) -> Result<(), GpfError> {
+        if let Some(w) = self.window.take() {
+            if let Some(z) = w.relative() {
+                self.bridge_end = w.last;
+                self.bridges += 1;
+                out.push(z);
+            }
+        }
         Ok(())
     }
 }

@@ -38,6 +38,7 @@ pub mod acrm;
 pub mod amf;
 pub mod association;
 pub mod baseline;
+pub mod bridge_window;
 pub mod constraints;
 pub mod defaults;
 pub mod error;
