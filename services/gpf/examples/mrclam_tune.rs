@@ -1,7 +1,7 @@
 //! Leave-one-out tuning of the defaults on the MRCLAM dataset 6 robots (the table in
-//! docs/mapping.md): the odometry noise, the AMF's range-bias prior and the GPF's bridge
-//! range and gap; for each held-out robot the grid point is chosen on the other four and
-//! then scored on the held-out one.
+//! docs/mapping.md): the odometry noise, the AMF's range-bias prior, the GPF's bridge
+//! range and gap and its learnt bearing variance; for each held-out robot the grid point
+//! is chosen on the other four and then scored on the held-out one.
 //!
 //!     cargo run -p oberon-gpf --example mrclam_tune -- tests/data/mrclam6 1.0
 //!
@@ -17,6 +17,7 @@ use oberon_gpf::motion::OdometryNoise;
 use oberon_gpf::mrclam::{self, ImportOptions};
 use oberon_gpf::offline::OfflineConfig;
 use oberon_gpf::offline::{run_offline, Event};
+use oberon_gpf::sensor_noise::AdaptiveBearing;
 
 #[derive(Clone, Copy)]
 struct Score {
@@ -37,13 +38,15 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// One grid point: odometry noise, range-bias prior, bridge range and gap.
+/// One grid point: odometry noise, range-bias prior, bridge range and gap, the
+/// learnt bearing variance (floor, gain; `None`: off).
 #[derive(Clone, Copy)]
 struct Point {
     noise: OdometryNoise,
     bias: f64,
     bridge_range: f64,
     gap: f64,
+    bearing: Option<(f64, f64)>,
 }
 
 impl Point {
@@ -52,6 +55,11 @@ impl Point {
         cfg.amf.range_bias_sigma = Some(self.bias);
         cfg.gpf.pairing.max_bridge_range = Some(self.bridge_range);
         cfg.gpf.pairing.max_bridge_gap = self.gap;
+        cfg.adaptive_bearing = self.bearing.map(|(floor, gain)| AdaptiveBearing {
+            floor,
+            gain,
+            with_range: false,
+        });
     }
 }
 
@@ -114,30 +122,34 @@ fn main() {
         })
         .collect();
     let mut grid = Vec::new();
+    let bearings = [None, Some((0.04, 0.02)), Some((0.04, 0.05))];
     for k_d in [1e-3, 3e-3] {
         for k_xy_turn in [0.0, 2e-3] {
-            for bias in [0.05, 0.1, 0.2] {
-                for bridge_range in [3.0, 3.5, 4.0] {
+            for bias in [0.1, 0.2] {
+                for bridge_range in [3.0, 3.5] {
                     for gap in [40.0, 60.0] {
-                        let p = Point {
-                            noise: OdometryNoise {
-                                k_d,
-                                k_lat: k_d,
-                                k_xy_turn,
-                                ..OdometryNoise::default()
-                            },
-                            bias,
-                            bridge_range,
-                            gap,
-                        };
-                        grid.push((p, score(&runs, p)));
+                        for bearing in bearings {
+                            let p = Point {
+                                noise: OdometryNoise {
+                                    k_d,
+                                    k_lat: k_d,
+                                    k_xy_turn,
+                                    ..OdometryNoise::default()
+                                },
+                                bias,
+                                bridge_range,
+                                gap,
+                                bearing,
+                            };
+                            grid.push((p, score(&runs, p)));
+                        }
                     }
                 }
             }
         }
     }
-    println!("| held out | k_d = k_lat | k_xy_turn | range bias sigma [m] | bridge range [m] | gap [s] | objective on the four | GPF RMSE | AMF RMSE | GPF NEES | AMF NEES |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| held out | k_d = k_lat | k_xy_turn | range bias sigma [m] | bridge range [m] | gap [s] | bearing floor, gain | objective on the four | GPF RMSE | AMF RMSE | GPF NEES | AMF NEES |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for out in 0..5 {
         let (o, p, s) = grid
             .iter()
@@ -153,13 +165,14 @@ fn main() {
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .expect("grid");
         println!(
-            "| Robot{} | {:.0e} | {:.0e} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            "| Robot{} | {:.0e} | {:.0e} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
             out + 1,
             p.noise.k_d,
             p.noise.k_xy_turn,
             p.bias,
             p.bridge_range,
             p.gap,
+            bearing_text(p.bearing),
             o,
             s.g,
             s.a,
@@ -173,7 +186,17 @@ fn main() {
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .expect("grid");
     println!(
-        "all five: k_d {:.0e} k_xy_turn {:.0e} bias {} bridge range {} gap {} objective {:.3}",
-        p.noise.k_d, p.noise.k_xy_turn, p.bias, p.bridge_range, p.gap, o
+        "all five: k_d {:.0e} k_xy_turn {:.0e} bias {} bridge range {} gap {} bearing {} objective {:.3}",
+        p.noise.k_d,
+        p.noise.k_xy_turn,
+        p.bias,
+        p.bridge_range,
+        p.gap,
+        bearing_text(p.bearing),
+        o
     );
+}
+
+fn bearing_text(b: Option<(f64, f64)>) -> String {
+    b.map_or("off".into(), |(f, g)| format!("{f}, {g}"))
 }

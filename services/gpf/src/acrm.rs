@@ -477,6 +477,43 @@ mod tests {
         out.iter().map(|z| (z.i, z.j)).collect()
     }
 
+    /// Landmark 1 seen near, then landmark 2 approached from 5 m to 2.5 m, the dead
+    /// reckoning's variance growing with time: the bridges formed.
+    fn approach(window: bool) -> Vec<AcrmObservation> {
+        let mut p = AcrmPairer::new(PairingRule {
+            max_bridge_range: Some(3.0),
+            bridge_window: window,
+            ..PairingRule::default()
+        });
+        let mut out = Vec::new();
+        for (k, (id, range)) in [(1, 2.0), (2, 5.0), (2, 4.0), (2, 2.5), (3, 2.0)]
+            .iter()
+            .enumerate()
+        {
+            let t = 2.0 * k as f64;
+            let odo = OdoMark {
+                p: Vector2::new(0.5 * t, 0.0),
+                C: Matrix2::identity() * (0.01 * t),
+            };
+            p.note_motion(t - 1.0);
+            p.push_with_odometry(*id, obs(t, *range), Some(odo), &mut out)
+                .expect("push");
+        }
+        out
+    }
+
+    #[test]
+    fn a_window_fuses_the_far_sightings_of_a_bridge_end() {
+        let (single, windowed) = (approach(false), approach(true));
+        assert_eq!(single.len(), 1);
+        assert_eq!(windowed.len(), 1);
+        assert_eq!((windowed[0].i, windowed[0].j), (1, 2));
+        assert_eq!((single[0].i, single[0].j), (1, 2));
+        // the early far sightings pin the vehicle before its dead reckoning grows
+        let (d1, dw) = (single[0].R_r.determinant(), windowed[0].R_r.determinant());
+        assert!(dw < d1, "window {dw} vs single bridge {d1}");
+    }
+
     #[test]
     fn a_far_observation_never_ends_a_bridge() {
         assert_eq!(bridges(None), [(1, 2)]);

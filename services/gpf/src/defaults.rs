@@ -12,7 +12,7 @@
 
 use crate::amf::VehicleModel;
 use crate::motion::OdometryNoise;
-use crate::sensor_noise::RangeNoise;
+use crate::sensor_noise::{AdaptiveBearing, RangeNoise};
 use crate::vocabulary::{Event, OfflineConfig};
 
 /// The longest bridge [s] with odometry (leave-one-out choice, docs/mapping.md).
@@ -29,6 +29,14 @@ pub const RANGE_BIAS_SIGMA: f64 = 0.2;
 pub const RANGE_NOISE: RangeNoise = RangeNoise {
     at_range: 3.0,
     min_range: 1.0,
+};
+
+/// The GPF's bearing variance learnt from its innovations, between 0.04 and 1 times the
+/// stated one (sigma 0.2-1x), step 0.02 per unit of NIS excess ([`crate::sensor_noise`]).
+pub const ADAPTIVE_BEARING: AdaptiveBearing = AdaptiveBearing {
+    floor: 0.04,
+    gain: 0.02,
+    with_range: false,
 };
 
 /// What the input carries.
@@ -76,8 +84,10 @@ pub fn config_with(kinds: InputKinds, noise: OdometryNoise) -> OfflineConfig {
         cfg.amf.gate_probability = 0.999;
         cfg.gpf.pairing.max_bridge_gap = BRIDGE_GAP;
         cfg.gpf.pairing.max_bridge_range = Some(BRIDGE_RANGE);
+        cfg.gpf.pairing.bridge_window = true;
         cfg.amf.range_bias_sigma = Some(RANGE_BIAS_SIGMA);
         cfg.range_noise = Some(RANGE_NOISE);
+        cfg.adaptive_bearing = Some(ADAPTIVE_BEARING);
     }
     if kinds.truth {
         cfg.initial_from_truth = true;

@@ -22,6 +22,7 @@ use crate::error::GpfError;
 use crate::evaluate::run_metrics;
 use crate::gpf::Gpf;
 use crate::observation::{LandmarkId, VlmObservation};
+use crate::sensor_noise::BearingScale;
 use crate::vocabulary::{Event, OfflineConfig, OfflineResult, RunStats, SeedPolicy, TrackPoint};
 
 /// A covariance determinant at a time, for the determinant-evolution figures
@@ -132,6 +133,8 @@ pub struct Mapper {
     /// the metrics can name each associated landmark by its majority label.
     votes_amf: HashMap<LandmarkId, HashMap<LandmarkId, u32>>,
     votes_gpf: HashMap<LandmarkId, HashMap<LandmarkId, u32>>,
+    /// The GPF's bearing variance learnt from its innovations (`cfg.adaptive_bearing`).
+    bearing: Option<BearingScale>,
 }
 
 /// The majority label of each associated landmark.
@@ -158,6 +161,9 @@ impl Mapper {
     ) -> Result<Self, GpfError> {
         let mut amf_cfg = cfg.amf;
         if let Some(m) = &cfg.range_noise {
+            m.validate()?;
+        }
+        if let Some(m) = &cfg.adaptive_bearing {
             m.validate()?;
         }
         if let Some(o) = cfg.odometry {
@@ -223,6 +229,7 @@ impl Mapper {
             truth_lm: HashMap::new(),
             votes_amf: HashMap::new(),
             votes_gpf: HashMap::new(),
+            bearing: cfg.adaptive_bearing.map(BearingScale::new),
         })
     }
 
@@ -540,9 +547,22 @@ impl Mapper {
         }
         let odo = (self.has_odometry && self.cfg.odometry.is_some()).then_some(self.odo);
         let mut ups = Vec::new();
-        for z in self.gpf.pair(gid, &obs, odo)? {
-            if self.acrm_admissible(&z)? {
-                ups.push(self.gpf.fuse(&z)?);
+        let bridges_before = self.gpf.bridges();
+        let rel_obs = self.bearing.map_or(obs, |b| b.apply(&obs));
+        let zs = self.gpf.pair(gid, &rel_obs, odo)?;
+        // the pairer emits this push's bridges first, then its simultaneous pairing
+        let bridged = (self.gpf.bridges() - bridges_before) as usize;
+        for (k, z) in zs.iter().enumerate() {
+            let nis = self.acrm_nis(z)?;
+            if nis.is_none_or(|n| n <= self.acrm_gate) {
+                // learnt against the relative state only, so that the relative map does
+                // not depend on how the projection placed the absolute one
+                if let (Some(b), true) = (&mut self.bearing, k >= bridged) {
+                    if let Some(n) = relative_nis(self.gpf.rmf(), z)? {
+                        b.learn(n);
+                    }
+                }
+                ups.push(self.gpf.fuse(z)?);
             } else {
                 self.out.stats.acrm_rejected += 1;
             }
@@ -598,13 +618,13 @@ impl Mapper {
         Ok(ok)
     }
 
-    /// The gate of an ACRM observation (thesis 2.7 applied to `z_r(i,j)`): its NIS
+    /// The NIS of an ACRM observation (thesis 2.7 applied to `z_r(i,j)`), its gate:
     /// against `p_j - p_i` predicted from the GPF's absolute map (with the joint
     /// covariance), or from the relative state `p_r(i,j)` when the absolute map does
-    /// not hold both. With neither it is admitted. This catches a misread label, which
-    /// the RMF would otherwise fuse as a relative state metres off.
+    /// not hold both. With neither it is `None` (admitted). The gate catches a misread
+    /// label, which the RMF would otherwise fuse as a relative state metres off.
     #[allow(non_snake_case)]
-    fn acrm_admissible(&self, z: &AcrmObservation) -> Result<bool, GpfError> {
+    fn acrm_nis(&self, z: &AcrmObservation) -> Result<Option<f64>, GpfError> {
         let from_map = self.abs_map.as_ref().and_then(|m| {
             let a = m.landmarks.iter().position(|l| l.id == z.i)?;
             let b = m.landmarks.iter().position(|l| l.id == z.j)?;
@@ -613,14 +633,13 @@ impl Mapper {
             let P = blk(a, a) + blk(b, b) - blk(a, b) - blk(b, a);
             Some((Vector2::new(lb.x - la.x, lb.y - la.y), P))
         });
-        let prior = from_map.or_else(|| {
-            let s = self.gpf.rmf().state(z.i, z.j)?;
-            let sign = if s.i == z.i { 1.0 } else { -1.0 };
-            Some((s.p_r * sign, s.P_r))
-        });
-        let Some((p, P)) = prior else { return Ok(true) };
-        let S = crate::linalg::sym2(&(P + z.R_r));
-        Ok(crate::linalg::nis(&(z.z_r - p), &S)? <= self.acrm_gate)
+        match from_map {
+            Some((p, P)) => {
+                let S = crate::linalg::sym2(&(P + z.R_r));
+                Ok(Some(crate::linalg::nis(&(z.z_r - p), &S)?))
+            }
+            None => relative_nis(self.gpf.rmf(), z),
+        }
     }
 
     /// The observed point in world coordinates from the GPF's vehicle estimate.
@@ -754,4 +773,16 @@ impl Mapper {
         }
         Ok((out, self.history))
     }
+}
+
+/// The NIS of an ACRM observation against its relative state `p_r(i,j)` (thesis 2.7),
+/// `None` while the state does not exist.
+#[allow(non_snake_case)]
+fn relative_nis(rmf: &crate::rmf::Rmf, z: &AcrmObservation) -> Result<Option<f64>, GpfError> {
+    let Some(s) = rmf.state(z.i, z.j) else {
+        return Ok(None);
+    };
+    let sign = if s.i == z.i { 1.0 } else { -1.0 };
+    let S = crate::linalg::sym2(&(s.P_r + z.R_r));
+    Ok(Some(crate::linalg::nis(&(z.z_r - s.p_r * sign), &S)?))
 }

@@ -46,6 +46,84 @@ impl RangeNoise {
     }
 }
 
+/// The bearing variance of the GPF's relative observations, estimated from the GPF's own
+/// innovations (covariance matching, Mehra 1972, as one scalar): a stated bearing sigma
+/// may be several times the sensor's (MRCLAM's camera: 0.005-0.02 rad against a stated
+/// 0.05 rad, and the bearing errors of one frame are shared), which makes the
+/// simultaneous pairings far too cautious. The estimator keeps a factor `alpha` on the
+/// stated bearing variance and moves `ln alpha` by `gain (NIS / 2 - 1)` after each
+/// simultaneous pairing fused against an existing relative state (2 dof: a consistent
+/// NIS averages 2), bounded to `[floor, 1]`: never above the stated sigma.
+///
+/// What it must not do: read truth, or change the AMF's observations.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveBearing {
+    /// Least factor on the stated bearing variance.
+    pub floor: f64,
+    /// Step of `ln alpha` per unit of `NIS / 2 - 1`.
+    pub gain: f64,
+    /// Scale the range variance by the same factor.
+    #[serde(default)]
+    pub with_range: bool,
+}
+
+impl AdaptiveBearing {
+    /// Checks `0 < floor <= 1` and `0 <= gain <= 1`.
+    pub fn validate(&self) -> Result<(), GpfError> {
+        if self.floor > 0.0 && self.floor <= 1.0 && (0.0..=1.0).contains(&self.gain) {
+            Ok(())
+        } else {
+            Err(GpfError::Config(format!(
+                "adaptive bearing noise: floor {} must be in (0, 1] and gain {} in [0, 1]",
+                self.floor, self.gain
+            )))
+        }
+    }
+}
+
+/// The running state of an [`AdaptiveBearing`] estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BearingScale {
+    model: AdaptiveBearing,
+    ln_alpha: f64,
+}
+
+impl BearingScale {
+    /// Starts at the stated sigma (`alpha = 1`).
+    pub fn new(model: AdaptiveBearing) -> Self {
+        Self {
+            model,
+            ln_alpha: 0.0,
+        }
+    }
+
+    /// The current factor on the stated bearing variance.
+    pub fn alpha(&self) -> f64 {
+        self.ln_alpha.exp()
+    }
+
+    /// `obs` with its bearing sigma scaled by `sqrt(alpha)`.
+    pub fn apply(&self, obs: &VlmObservation) -> VlmObservation {
+        let mut o = *obs;
+        let f = (0.5 * self.ln_alpha).exp();
+        o.sigma_bearing = obs.sigma_bearing * f;
+        if self.model.with_range {
+            o.sigma_range = obs.sigma_range * f;
+        }
+        o
+    }
+
+    /// Learns from one innovation's NIS (2 dof); a non-finite NIS is ignored.
+    pub fn learn(&mut self, nis: f64) {
+        if !nis.is_finite() {
+            return;
+        }
+        // a chi-square tail must not throw the estimate: cap one step's excess
+        let step = self.model.gain * (nis / 2.0 - 1.0).min(4.0);
+        self.ln_alpha = (self.ln_alpha + step).clamp(self.model.floor.ln(), 0.0);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -61,6 +139,44 @@ mod tests {
             sigma_heading: 0.01,
             heading_stamp: 0.0,
             label: Some(1),
+        }
+    }
+
+    #[test]
+    fn the_bearing_scale_settles_where_the_nis_averages_two_and_stays_bounded() {
+        let m = AdaptiveBearing {
+            floor: 0.04,
+            gain: 0.05,
+            with_range: false,
+        };
+        m.validate().expect("valid");
+        let mut s = BearingScale::new(m);
+        // an innovation whose true variance is a quarter of the modelled one at alpha 1:
+        // its NIS scales as 1 / alpha, so the estimate should settle near 0.25
+        for _ in 0..2000 {
+            s.learn(0.5 / s.alpha());
+        }
+        assert!((s.alpha() - 0.25).abs() < 0.01, "{}", s.alpha());
+        let o = s.apply(&obs(2.0));
+        assert!((o.sigma_bearing - 0.05 * s.alpha().sqrt()).abs() < 1e-12);
+        // never below the floor, never above the stated sigma
+        for _ in 0..2000 {
+            s.learn(0.0);
+        }
+        assert!((s.alpha() - 0.04).abs() < 1e-12);
+        for _ in 0..2000 {
+            s.learn(50.0);
+        }
+        assert_eq!(s.alpha(), 1.0);
+        s.learn(f64::NAN);
+        assert_eq!(s.alpha(), 1.0);
+        for bad in [(0.0, 0.1), (1.5, 0.1), (0.1, -1.0), (f64::NAN, 0.1)] {
+            let m = AdaptiveBearing {
+                floor: bad.0,
+                gain: bad.1,
+                with_range: false,
+            };
+            assert!(m.validate().is_err(), "{bad:?}");
         }
     }
 

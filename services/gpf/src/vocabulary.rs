@@ -20,7 +20,7 @@ use crate::metrics::MapErrors;
 use crate::motion::OdometryNoise;
 use crate::observation::LandmarkId;
 use crate::projection::ConstrainedStateOut;
-use crate::sensor_noise::RangeNoise;
+use crate::sensor_noise::{AdaptiveBearing, RangeNoise};
 
 /// One input event.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -165,6 +165,10 @@ pub struct OfflineConfig {
     /// the input states it.
     #[serde(default)]
     pub range_noise: Option<RangeNoise>,
+    /// The GPF's bearing variance estimated from its own innovations
+    /// ([`crate::sensor_noise::AdaptiveBearing`]); `None`: as the input states it.
+    #[serde(default)]
+    pub adaptive_bearing: Option<AdaptiveBearing>,
 }
 
 fn default_max_landmarks() -> usize {
@@ -194,6 +198,7 @@ impl Default for OfflineConfig {
             gpf_gate_probability: default_acrm_gate(),
             max_landmarks: DEFAULT_MAX_LANDMARKS,
             range_noise: None,
+            adaptive_bearing: None,
         }
     }
 }

@@ -11,9 +11,8 @@
 //! the per-run mean landmark NEES lies in [0.5, 6] for both filters, and the textbook
 //! baseline's median RMSE is within 10 % of the figure (0.086 m at 1 degree).
 //!
-//! The RMSE goal (each filter's median aligned RMSE at most the baseline's): met by the
-//! AMF (about 0.9x the baseline's median, docs/mapping.md), asserted as that goal; not
-//! met by the GPF (about 1.2x), asserted only as a regression bound (1.5x), not the goal.
+//! The RMSE goal: each filter's median aligned RMSE at most the baseline's (about 0.9x
+//! for both, docs/mapping.md).
 
 use std::path::Path;
 
@@ -97,8 +96,8 @@ fn check(heading_deg: f64) {
     );
     let (g, a, b) = (med(&|r| r.gpf.0), med(&|r| r.amf.0), med(&|r| r.base));
     assert!(
-        g <= 1.5 * b,
-        "{heading_deg} deg: GPF median RMSE {g:.3} vs baseline {b:.3} (regression bound)"
+        g <= b,
+        "{heading_deg} deg: GPF median RMSE {g:.3} vs baseline {b:.3} (the issue's goal)"
     );
     assert!(
         a <= b,
