@@ -50,6 +50,17 @@ struct Point {
 }
 
 impl Point {
+    /// The point's columns of the table.
+    fn cells(&self) -> String {
+        let bearing = self
+            .bearing
+            .map_or("off".into(), |(f, g)| format!("{f}, {g}"));
+        format!(
+            "{:.0e} | {:.0e} | {} | {} | {} | {bearing}",
+            self.noise.k_d, self.noise.k_xy_turn, self.bias, self.bridge_range, self.gap
+        )
+    }
+
     fn apply(&self, cfg: &mut OfflineConfig) {
         cfg.odometry = Some(self.noise);
         cfg.amf.range_bias_sigma = Some(self.bias);
@@ -165,14 +176,9 @@ fn main() {
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .expect("grid");
         println!(
-            "| Robot{} | {:.0e} | {:.0e} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            "| Robot{} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
             out + 1,
-            p.noise.k_d,
-            p.noise.k_xy_turn,
-            p.bias,
-            p.bridge_range,
-            p.gap,
-            bearing_text(p.bearing),
+            p.cells(),
             o,
             s.g,
             s.a,
@@ -185,18 +191,5 @@ fn main() {
         .map(|(p, s)| (objective(&s.iter().collect::<Vec<_>>()), p))
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .expect("grid");
-    println!(
-        "all five: k_d {:.0e} k_xy_turn {:.0e} bias {} bridge range {} gap {} bearing {} objective {:.3}",
-        p.noise.k_d,
-        p.noise.k_xy_turn,
-        p.bias,
-        p.bridge_range,
-        p.gap,
-        bearing_text(p.bearing),
-        o
-    );
-}
-
-fn bearing_text(b: Option<(f64, f64)>) -> String {
-    b.map_or("off".into(), |(f, g)| format!("{f}, {g}"))
+    println!("all five: | {} | objective {o:.3}", p.cells());
 }

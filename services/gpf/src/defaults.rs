@@ -16,7 +16,7 @@ use crate::sensor_noise::{AdaptiveBearing, RangeNoise};
 use crate::vocabulary::{Event, OfflineConfig};
 
 /// The longest bridge [s] with odometry (leave-one-out choice, docs/mapping.md).
-pub const BRIDGE_GAP: f64 = 60.0;
+pub const BRIDGE_GAP: f64 = 40.0;
 
 /// The longest range of a bridge's observations [m] (leave-one-out choice).
 pub const BRIDGE_RANGE: f64 = 3.0;
@@ -32,10 +32,11 @@ pub const RANGE_NOISE: RangeNoise = RangeNoise {
 };
 
 /// The GPF's bearing variance learnt from its innovations, between 0.04 and 1 times the
-/// stated one (sigma 0.2-1x), step 0.02 per unit of NIS excess ([`crate::sensor_noise`]).
+/// stated one (sigma 0.2-1x), step 0.05 per unit of NIS excess ([`crate::sensor_noise`];
+/// leave-one-out choice).
 pub const ADAPTIVE_BEARING: AdaptiveBearing = AdaptiveBearing {
     floor: 0.04,
-    gain: 0.02,
+    gain: 0.05,
     with_range: false,
 };
 
