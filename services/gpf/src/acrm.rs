@@ -28,6 +28,11 @@
 //!    [`PairingRule::max_bridge_gap`] seconds apart (dead-reckoning error grows with
 //!    the gap and its linear model stops holding). The heading samples inside the
 //!    interval are independent of the two observations' own heading samples.
+//!    With [`PairingRule::bridge_window`], a bridge whose end is first seen beyond
+//!    [`PairingRule::max_bridge_range`] takes every later observation of its two
+//!    landmarks into a [`BridgeWindow`] and is estimated from all of them: still one
+//!    relative observation, from observations in no other pairing, over an odometry
+//!    interval no other bridge uses.
 //!
 //! With [`PairingPolicy::Disjoint`] (the default) each VLM observation is used in at
 //! most one ACRM observation, so the ACRM observations do not share range or bearing

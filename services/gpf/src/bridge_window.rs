@@ -7,9 +7,10 @@
 //! landmark to one later sighting of another through the dead reckoning between them.
 //! When the second landmark is first seen from far, that bridge either uses the far
 //! sighting (large range error) or waits for a near one (long dead reckoning). The
-//! window uses both, as an EKF-SLAM would over that interval (thesis eq. 2.10-2.20
-//! with the heading as an input, so the vehicle state is its position only and the
-//! models are linear): the far sightings pin the vehicle to `p_b` early and the near
+//! window uses both, as an EKF-SLAM would over that interval: the thesis's linear
+//! model (eq. 2.2-2.7, with the heading as an input, so the vehicle state is its
+//! position, `F_v = I` and `u_v` the dead-reckoned displacement) and its filter (eq.
+//! 2.10-2.14, the update in Joseph form): the far sightings pin the vehicle to `p_b` early and the near
 //! ones refine it. Its result, `p_b - p_a` with the marginal covariance, is one
 //! relative observation; the pairer keeps it independent of all others (each
 //! observation in the window is in no other pairing, and the window's odometry
@@ -118,7 +119,7 @@ impl BridgeWindow {
                 self.last, obs.t
             )));
         }
-        // prediction: x_v += d, P_vv += Q
+        // prediction (eq. 2.10-2.11 with F_v = I): x_v += d, P_vv += Q
         let xv = self.x.fixed_rows::<2>(0) + d;
         self.x.fixed_rows_mut::<2>(0).copy_from(&xv);
         let pvv = self.p.fixed_view::<2, 2>(0, 0) + q;
@@ -139,7 +140,8 @@ impl BridgeWindow {
             self.p.fixed_view_mut::<2, 2>(4, 4).copy_from(&pbb);
             return Ok(());
         }
-        // update with H = [-I, I at the landmark's slot] (Joseph form for symmetry)
+        // update (eq. 2.12-2.13) with H = [-I, I at the landmark's slot] (eq. 2.6, H_v =
+        // H_p = I); Joseph form instead of eq. 2.14, for symmetry
         let mut h = SMatrix::<f64, 2, 6>::zeros();
         h.fixed_view_mut::<2, 2>(0, 0)
             .copy_from(&(-Matrix2::identity()));
