@@ -2,7 +2,7 @@
 //! that the per-frame path of the hub's bridge and of `Comms` over zenoh
 //! resolves a key once rather than on every put.
 
-use std::collections::hash_map::{Entry, HashMap};
+use std::collections::HashMap;
 
 use oberon_protocol::frame::Frame;
 use oberon_protocol::zenoh_keys as keys;
@@ -16,7 +16,13 @@ const KEPT: usize = 4096;
 /// Puts whole wire frames under their keys (`oberon_protocol::zenoh_keys`).
 #[derive(Debug, Default)]
 pub struct ZenohPublishers {
-    by_key: HashMap<String, zenoh::pubsub::Publisher<'static>>,
+    /// Index into `publishers` by key.
+    by_key: HashMap<String, usize>,
+    publishers: Vec<zenoh::pubsub::Publisher<'static>>,
+    /// The key of the frame being put, rebuilt in place: a known key costs
+    /// no allocation (a `format!` per frame was 11 % of the bridge's
+    /// sending thread).
+    key: String,
 }
 
 /// A frame that could not be put, naming its key.
@@ -39,29 +45,33 @@ impl ZenohPublishers {
         domain: &str,
         frame: Frame,
     ) -> Result<(), PutError> {
-        let key = {
+        {
             let h = frame
                 .header()
                 .map_err(|e| PutError::Header(e.to_string()))?;
-            keys::message_key(domain, h.name, h.source, h.dest)
-        };
-        if self.by_key.len() >= KEPT && !self.by_key.contains_key(&key) {
-            self.by_key.clear();
+            keys::write_message_key(&mut self.key, domain, h.name, h.source, h.dest);
         }
-        let publisher = match self.by_key.entry(key) {
-            Entry::Occupied(known) => known.into_mut(),
-            Entry::Vacant(new) => {
+        if self.by_key.len() >= KEPT && !self.by_key.contains_key(&self.key) {
+            self.by_key.clear();
+            self.publishers.clear();
+        }
+        let at = match self.by_key.get(&self.key) {
+            Some(&at) => at,
+            None => {
                 let p = session
-                    .declare_publisher(new.key().clone())
+                    .declare_publisher(self.key.clone())
                     .congestion_control(CongestionControl::Block)
                     .await
                     .map_err(|e| PutError::Declare {
-                        key: new.key().clone(),
+                        key: self.key.clone(),
                         reason: e.to_string(),
                     })?;
-                new.insert(p)
+                self.publishers.push(p);
+                self.by_key.insert(self.key.clone(), self.publishers.len() - 1);
+                self.publishers.len() - 1
             }
         };
+        let publisher = &self.publishers[at];
         publisher
             .put(ZBytes::from(frame.into_bytes()))
             .await

@@ -10,10 +10,34 @@
 
 /// The key a frame is published under.
 pub fn message_key(domain: &str, name: &str, source: &str, dest: Option<&str>) -> String {
+    let mut key = String::new();
+    write_message_key(&mut key, domain, name, source, dest);
+    key
+}
+
+/// `message_key` into `out` (cleared first): a sender that reuses one
+/// buffer allocates nothing per frame.
+pub fn write_message_key(
+    out: &mut String,
+    domain: &str,
+    name: &str,
+    source: &str,
+    dest: Option<&str>,
+) {
+    out.clear();
+    out.push_str("oberon/");
+    out.push_str(domain);
     match dest {
-        None => format!("oberon/{domain}/msg/{name}/{source}"),
-        Some(dest) => format!("oberon/{domain}/to/{dest}/{name}/{source}"),
+        None => out.push_str("/msg/"),
+        Some(dest) => {
+            out.push_str("/to/");
+            out.push_str(dest);
+            out.push('/');
+        }
     }
+    out.push_str(name);
+    out.push('/');
+    out.push_str(source);
 }
 
 /// Everything of a domain's messages, for a bridge.
