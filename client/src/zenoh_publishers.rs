@@ -67,7 +67,8 @@ impl ZenohPublishers {
                         reason: e.to_string(),
                     })?;
                 self.publishers.push(p);
-                self.by_key.insert(self.key.clone(), self.publishers.len() - 1);
+                self.by_key
+                    .insert(self.key.clone(), self.publishers.len() - 1);
                 self.publishers.len() - 1
             }
         };

@@ -24,6 +24,10 @@ use zenoh::sample::{Locality, SampleKind};
 
 use crate::events::{BridgeCommand, Event, BRIDGE_LINK};
 use crate::queue::{Batch, LinkQueue};
+use handoff::Handoff;
+
+mod handoff;
+pub mod runtime;
 
 /// How the hub joins zenoh.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -180,57 +184,105 @@ async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> 
 }
 
 /// Frames from other zenoh participants, handed to the router in batches.
+/// The subscriber's callback checks each sample on zenoh's rx thread and
+/// queues it in a `Handoff`; this task takes the lot in one swap.
 async fn inbound(
     session: &zenoh::Session,
     domain: &str,
     max_frame: usize,
     events: &mpsc::Sender<Event>,
 ) -> String {
+    let handoff = Arc::new(Handoff::default());
     let subscriber = match session
         .declare_subscriber(keys::all_messages(domain))
         .allowed_origin(Locality::Remote)
+        .callback_mut({
+            let handoff = handoff.clone();
+            let mut seen = SeenKeys::default();
+            move |sample| {
+                let key = sample.key_expr();
+                if key.as_str().contains("/alive/") {
+                    return;
+                }
+                let new_key = seen.first_time(key).then(|| key.clone().into_owned());
+                let bytes = bytes::Bytes::from(sample.payload().to_bytes().into_owned());
+                let frame = match Frame::from_wire(bytes, max_frame) {
+                    Ok(frame) if !frame.is_control() => Some(frame),
+                    Ok(_) => {
+                        tracing::warn!(key = %key, "zenoh bridge: control frame on a message key, skipped");
+                        None
+                    }
+                    Err(e) => {
+                        tracing::warn!(key = %key, "zenoh bridge: bad frame skipped: {e}");
+                        None
+                    }
+                };
+                if frame.is_some() || new_key.is_some() {
+                    handoff.push(frame, new_key);
+                }
+            }
+        })
         .await
     {
         Ok(s) => s,
         Err(e) => return zerr("cannot subscribe", e),
     };
+    // The callback may be waiting on a full queue: let it go when this ends.
+    struct CloseOnDrop(Arc<Handoff>);
+    impl Drop for CloseOnDrop {
+        fn drop(&mut self) {
+            self.0.close();
+        }
+    }
+    let _close = CloseOnDrop(handoff.clone());
     let mut declared = oberon_client::DeclaredKeys::default();
     loop {
-        let Ok(first) = subscriber.recv_async().await else {
-            return "zenoh bridge: subscriber closed".into();
-        };
-        let mut frames = Vec::with_capacity(64);
-        let mut next = Some(first);
-        while let Some(sample) = next.take() {
-            if sample.key_expr().as_str().contains("/alive/") {
-                continue;
-            }
-            declared.declare(session, sample.key_expr()).await;
-            let bytes = bytes::Bytes::from(sample.payload().to_bytes().into_owned());
-            match Frame::from_wire(bytes, max_frame) {
-                Ok(frame) if !frame.is_control() => frames.push(frame),
-                Ok(_) => {
-                    tracing::warn!(key = %sample.key_expr(), "zenoh bridge: control frame on a message key, skipped")
-                }
-                Err(e) => {
-                    tracing::warn!(key = %sample.key_expr(), "zenoh bridge: bad frame skipped: {e}")
-                }
-            }
-            if frames.len() < 256 {
-                next = subscriber.try_recv().ok().flatten();
-            }
+        let taken = handoff.take().await;
+        for key in &taken.new_keys {
+            declared.declare(session, key).await;
         }
-        if !frames.is_empty()
+        if !taken.frames.is_empty()
             && events
                 .send(Event::Frames {
                     link: BRIDGE_LINK,
-                    frames,
+                    frames: taken.frames,
                 })
                 .await
                 .is_err()
         {
+            drop(subscriber);
             return SHUTTING_DOWN.into();
         }
+    }
+}
+
+/// Keys remembered at most (as `DeclaredKeys` keeps them).
+const SEEN_KEPT: usize = 4096;
+
+/// The keys the inbound callback has passed on for declaring: a run of
+/// samples on one key costs a compare, not a hash.
+#[derive(Default)]
+struct SeenKeys {
+    by_key: std::collections::HashSet<String>,
+    last: String,
+}
+
+impl SeenKeys {
+    fn first_time(&mut self, key: &zenoh::key_expr::KeyExpr<'_>) -> bool {
+        let key = key.as_str();
+        if self.last == key {
+            return false;
+        }
+        self.last.clear();
+        self.last.push_str(key);
+        if self.by_key.contains(key) {
+            return false;
+        }
+        if self.by_key.len() >= SEEN_KEPT {
+            self.by_key.clear();
+        }
+        self.by_key.insert(key.to_owned());
+        true
     }
 }
 

@@ -235,6 +235,14 @@ pub fn run(args: HubArgs) -> anyhow::Result<()> {
     if !args.zenoh {
         return crate::runtime::block_on(serve(config))?;
     }
+    // Before any thread starts: zenoh reads it when its first runtime does.
+    if oberon_hub::bridge::runtime::use_hub_layout() {
+        tracing::debug!(
+            "zenoh bridge: {}={}",
+            oberon_hub::bridge::runtime::VAR,
+            oberon_hub::bridge::runtime::LAYOUT
+        );
+    }
     // zenoh needs a multi-thread runtime; one worker runs the whole hub.
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(1)
