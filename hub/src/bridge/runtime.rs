@@ -5,9 +5,9 @@
 //! of the runtime that opened it (acc or net) while its reader runs on rx,
 //! so each arriving batch woke one thread to wake another, and rx's two
 //! workers woke each other. Handing acc and net over to a one-worker rx
-//! removes those hops: on this 2-core machine a bridged round trip's p50
-//! fell ~25 % and the bridge's CPU per message ~15 % (docs/performance.md,
-//! "The zenoh bridge's speed", round 3).
+//! removes those hops: on this 2-core machine wake-ups per bridged round
+//! trip fell from 14.5 to 9.9, the p50 13 % and the CPU per message 18 %
+//! (docs/performance.md, "The zenoh bridge's speed", round 3).
 
 /// `ZENOH_RUNTIME` (zenoh's RON syntax) for a bridged hub.
 pub const LAYOUT: &str = "(rx: (worker_threads: 1), acc: (handover: rx), net: (handover: rx))";
