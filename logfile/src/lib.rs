@@ -1,7 +1,8 @@
 //! oberon-logfile: the OberonSuite log format on disk (MCAP).
 //!
 //! It holds the format's constants and metadata ([`format`]), the gap
-//! records of lost frames ([`gap`]), the writer,
+//! records of lost frames ([`gap`]), the writer (with its own chunk path:
+//! record layout and a compressing thread),
 //! a reader that survives crashes and damage, the record checks that run
 //! before the mcap crate parses anything, the summary index, `info`,
 //! export, import and recovery, and include/exclude selections.
@@ -10,6 +11,7 @@
 //! through `oberon_protocol::payloads`, and never names the wire encoding:
 //! frames are stored as received.
 
+mod encode;
 pub mod export;
 pub mod filter;
 pub mod format;
@@ -20,6 +22,7 @@ pub mod info;
 pub mod reader;
 pub mod records;
 pub mod recover;
+mod sink;
 pub mod writer;
 
 use std::path::Path;

@@ -1,26 +1,36 @@
 //! Writes frames into an MCAP log (see [`crate::format`]).
 //!
-//! Flushing ends the current chunk (`mcap::Writer::flush` finishes the
-//! chunk and flushes the stream), so everything written before a flush is
-//! in complete, CRC-checked chunks on disk: a SIGKILL loses at most what
-//! came after the last flush.
+//! The chunk path is our own ([`crate::encode`], [`crate::sink`]): this
+//! thread lays each message record into the open chunk's buffer, a thread
+//! of the writer's own compresses and writes finished chunks meanwhile.
+//! Flushing ends the current chunk and waits until the sink has handed
+//! everything to the OS, so everything written before a flush is in
+//! complete, CRC-checked chunks on disk: a SIGKILL loses at most what came
+//! after the last flush.
 
 use std::collections::hash_map::DefaultHasher;
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
 use std::hash::{Hash, Hasher};
-use std::io::{BufWriter, Seek, SeekFrom, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc;
 use std::sync::Arc;
+use std::thread::JoinHandle;
 
-use mcap::records::{MessageHeader, Metadata};
 use oberon_protocol::payloads::payload_codec;
 use oberon_protocol::Frame;
 
+use crate::encode::{self, Statistics};
 use crate::format::{self, MESSAGE_ENCODING, META_GAP, PROFILE, SCHEMA_ENCODING};
 use crate::gap::{Gap, PendingGap};
+use crate::sink::{Chunk, Job, Sink, Summary};
 use crate::LogError;
+
+/// Finished chunks queued for the sink, at most: beyond that the writing
+/// thread waits (the sink is the slower one).
+const CHUNKS_IN_FLIGHT: usize = 2;
 
 /// Chunk compression, as MCAP names it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,7 +50,8 @@ pub struct WriterOptions {
     pub compression: Compression,
     /// zstd level, 0 = the library default (3); lz4's is mcap's own.
     pub compression_level: u32,
-    /// zstd worker threads; 0 compresses on the writing thread.
+    /// zstd worker threads besides the sink's own; 0 compresses on the
+    /// sink thread alone.
     pub compression_threads: u32,
 }
 
@@ -76,70 +87,15 @@ struct ChannelEntry {
     name: String,
     source: String,
     schema: u32,
-    id: u16,
+    /// Index in `LogWriter::sources`.
+    source_at: usize,
 }
 
-/// Tracks the stream position, so that size rotation can use the file's
-/// real (compressed) size without a syscall.
+/// A source's newest seq number, for the seq gap count.
 #[derive(Debug)]
-pub struct PosWriter<W> {
-    inner: W,
-    pos: u64,
-    end: Arc<AtomicU64>,
-}
-
-impl<W> PosWriter<W> {
-    pub fn new(inner: W, end: Arc<AtomicU64>) -> Self {
-        PosWriter { inner, pos: 0, end }
-    }
-}
-
-impl<W: Write> Write for PosWriter<W> {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
-        self.pos += n as u64;
-        self.end.fetch_max(self.pos, Ordering::Relaxed);
-        Ok(n)
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
-    }
-}
-
-impl<W: Seek> Seek for PosWriter<W> {
-    fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
-        self.pos = self.inner.seek(to)?;
-        Ok(self.pos)
-    }
-
-    fn stream_position(&mut self) -> std::io::Result<u64> {
-        Ok(self.pos)
-    }
-}
-
-/// An open log.
-pub struct LogWriter<W: Write + Seek> {
-    mcap: Option<mcap::Writer<PosWriter<W>>>,
-    path: PathBuf,
-    channels: HashMap<u64, Vec<ChannelEntry>>,
-    schemas: HashMap<u32, u16>,
-    last_seq: HashMap<String, u64>,
-    stats: WriteStats,
-    failed: bool,
-    end: Arc<AtomicU64>,
-    gap: Option<PendingGap>,
-    /// The newest header stamp logged: where a gap starts.
-    last_stamp: Option<u64>,
-}
-
-impl<W: Write + Seek> std::fmt::Debug for LogWriter<W> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("LogWriter")
-            .field("path", &self.path)
-            .field("stats", &self.stats)
-            .finish_non_exhaustive()
-    }
+struct Source {
+    name: String,
+    last_seq: u64,
 }
 
 fn key(name: &str, source: &str, schema: u32) -> u64 {
@@ -148,6 +104,46 @@ fn key(name: &str, source: &str, schema: u32) -> u64 {
     source.hash(&mut h);
     schema.hash(&mut h);
     h.finish()
+}
+
+type SinkThread<W> = JoinHandle<Result<Option<W>, LogError>>;
+
+/// An open log.
+pub struct LogWriter<W: Write + Send + 'static> {
+    path: PathBuf,
+    chunk_size: usize,
+    jobs: Option<mpsc::SyncSender<Job>>,
+    recycle: mpsc::Receiver<Chunk>,
+    acks: mpsc::Receiver<()>,
+    sink: Option<SinkThread<W>>,
+    chunk: Chunk,
+    /// Channel ids (their index) by a hash of name, source and schema.
+    by_key: HashMap<u64, Vec<u16>>,
+    channels: Vec<ChannelEntry>,
+    /// The channel of the previous frame: floods repeat one.
+    last_channel: Option<u16>,
+    schemas: HashMap<u32, u16>,
+    sources: Vec<Source>,
+    source_at: HashMap<String, usize>,
+    /// Schema and Channel records, for the summary.
+    schema_records: Vec<u8>,
+    channel_records: Vec<u8>,
+    per_channel: Vec<u64>,
+    stats: WriteStats,
+    failed: bool,
+    end: Arc<AtomicU64>,
+    gap: Option<PendingGap>,
+    /// The newest header stamp logged: where a gap starts.
+    last_stamp: Option<u64>,
+}
+
+impl<W: Write + Send + 'static> std::fmt::Debug for LogWriter<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LogWriter")
+            .field("path", &self.path)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
 }
 
 impl LogWriter<BufWriter<File>> {
@@ -163,11 +159,9 @@ impl LogWriter<BufWriter<File>> {
 
     /// Closes the file cleanly and syncs it to the disk.
     pub fn close(mut self) -> Result<WriteStats, LogError> {
-        let stats = self.finish_inner()?;
-        if let Some(mcap) = self.mcap.take() {
-            let file = mcap
-                .into_inner()
-                .inner
+        let (stats, out) = self.finish_inner()?;
+        if let Some(out) = out {
+            let file = out
                 .into_inner()
                 .map_err(|e| LogError::io(&self.path, "cannot write", e.into_error()))?;
             file.sync_all()
@@ -177,39 +171,58 @@ impl LogWriter<BufWriter<File>> {
     }
 }
 
-impl<W: Write + Seek> LogWriter<W> {
+impl<W: Write + Send + 'static> LogWriter<W> {
     /// Starts a log on `out`; `path` only names it in errors.
     pub fn new(out: W, path: &Path, opts: &WriterOptions) -> Result<Self, LogError> {
         let end = Arc::new(AtomicU64::new(0));
-        let mcap = mcap::WriteOptions::new()
-            .profile(PROFILE)
-            .library(format!(
-                "oberon-logger/{} mcap-rust/{}",
-                format::WRITER_VERSION,
-                mcap::VERSION
-            ))
-            .compression(match opts.compression {
-                Compression::None => None,
-                Compression::Zstd => Some(mcap::Compression::Zstd),
-                Compression::Lz4 => Some(mcap::Compression::Lz4),
-            })
-            .compression_level(opts.compression_level)
-            .compression_threads(opts.compression_threads)
-            .chunk_size(Some(opts.chunk_size))
-            .create(PosWriter::new(out, end.clone()))
-            .map_err(|e| LogError::mcap(path, "cannot start", e))?;
-        Ok(LogWriter {
-            mcap: Some(mcap),
+        let sink = Sink::new(
+            out,
+            path,
+            end.clone(),
+            opts.compression,
+            opts.compression_level,
+            opts.compression_threads,
+        )?;
+        let (jobs, jobs_rx) = mpsc::sync_channel(CHUNKS_IN_FLIGHT);
+        let (recycle_tx, recycle) = mpsc::channel();
+        let (acks_tx, acks) = mpsc::channel();
+        let thread = std::thread::Builder::new()
+            .name("log-sink".into())
+            .spawn(move || sink.run(jobs_rx, recycle_tx, acks_tx))
+            .map_err(|e| LogError::io(path, "cannot start the writing thread of", e))?;
+        let mut w = LogWriter {
             path: path.to_owned(),
-            channels: HashMap::new(),
+            chunk_size: usize::try_from(opts.chunk_size).unwrap_or(usize::MAX).max(1),
+            jobs: Some(jobs),
+            recycle,
+            acks,
+            sink: Some(thread),
+            chunk: Chunk::default(),
+            by_key: HashMap::new(),
+            channels: Vec::new(),
+            last_channel: None,
             schemas: HashMap::new(),
-            last_seq: HashMap::new(),
+            sources: Vec::new(),
+            source_at: HashMap::new(),
+            schema_records: Vec::new(),
+            channel_records: Vec::new(),
+            per_channel: Vec::new(),
             stats: WriteStats::default(),
             failed: false,
             end,
             gap: None,
             last_stamp: None,
-        })
+        };
+        w.chunk.clear();
+        let mut start = mcap::MAGIC.to_vec();
+        let library = format!(
+            "oberon-logger/{} mcap-rust/{}",
+            format::WRITER_VERSION,
+            mcap::VERSION
+        );
+        encode::header(&mut start, PROFILE, &library);
+        w.send(Job::Raw(start))?;
+        Ok(w)
     }
 
     pub fn path(&self) -> &Path {
@@ -221,98 +234,172 @@ impl<W: Write + Seek> LogWriter<W> {
     }
 
     /// Bytes in the file so far (compressed, as they reach the stream),
-    /// for size rotation.
+    /// for size rotation; chunks still queued for the sink not counted.
     pub fn file_size(&self) -> u64 {
         self.end.load(Ordering::Relaxed)
     }
 
-    fn mcap(&mut self) -> Result<&mut mcap::Writer<PosWriter<W>>, LogError> {
+    /// The sink's error once it has stopped (it only stops on one).
+    fn sink_error(&mut self) -> LogError {
+        self.failed = true;
+        self.jobs = None;
+        match self.sink.take().map(JoinHandle::join) {
+            Some(Ok(Err(e))) => e,
+            Some(Err(_)) => LogError::io(
+                &self.path,
+                "cannot write",
+                std::io::Error::other("the writing thread panicked"),
+            ),
+            _ => LogError::Failed {
+                path: self.path.display().to_string(),
+            },
+        }
+    }
+
+    fn send(&mut self, job: Job) -> Result<(), LogError> {
         if self.failed {
             return Err(LogError::Failed {
                 path: self.path.display().to_string(),
             });
         }
-        self.mcap.as_mut().ok_or_else(|| LogError::Failed {
-            path: self.path.display().to_string(),
-        })
+        let sent = match &self.jobs {
+            Some(jobs) => jobs.send(job).is_ok(),
+            None => false,
+        };
+        if sent {
+            Ok(())
+        } else {
+            Err(self.sink_error())
+        }
     }
 
-    fn check<T>(&mut self, what: &'static str, r: mcap::McapResult<T>) -> Result<T, LogError> {
-        r.map_err(|e| {
-            self.failed = true;
-            LogError::mcap(&self.path, what, e)
-        })
+    /// Hands the open chunk to the sink (if it holds anything) and takes
+    /// a spare buffer back.
+    fn end_chunk(&mut self) -> Result<(), LogError> {
+        if self.chunk.data.is_empty() {
+            return Ok(());
+        }
+        let mut next = self.recycle.try_recv().unwrap_or_default();
+        next.clear();
+        let full = std::mem::replace(&mut self.chunk, next);
+        self.send(Job::Chunk(full))
     }
 
-    /// Writes a metadata record (a name and string pairs).
+    /// Writes a metadata record (a name and string pairs), after the open
+    /// chunk.
     pub fn write_metadata(
         &mut self,
         name: &str,
         pairs: BTreeMap<String, String>,
     ) -> Result<(), LogError> {
-        let record = Metadata {
-            name: name.to_owned(),
-            metadata: pairs,
-        };
-        let r = self.mcap()?.write_metadata(&record);
-        self.check("cannot write metadata to", r)
+        self.end_chunk()?;
+        let mut bytes = Vec::new();
+        encode::metadata(&mut bytes, name, &pairs);
+        self.send(Job::Metadata(name.to_owned(), bytes))
     }
 
     fn schema_id(&mut self, schema: u32) -> Result<u16, LogError> {
         if let Some(&id) = self.schemas.get(&schema) {
             return Ok(id);
         }
+        // Schema id 0 means "none" in MCAP.
+        let Ok(id) = u16::try_from(self.schemas.len() + 1) else {
+            return Err(LogError::mcap(
+                &self.path,
+                "cannot add a schema to",
+                mcap::McapError::TooManySchemas,
+            ));
+        };
         let type_name = payload_codec(schema).map_or("unknown", |c| c.type_name);
         let data = serde_json::json!({"type_name": type_name, "schema_id": schema}).to_string();
-        let r = self
-            .mcap()?
-            .add_schema(type_name, SCHEMA_ENCODING, data.as_bytes());
-        let id = self.check("cannot add a schema to", r)?;
+        let at = self.chunk.data.len();
+        encode::schema(
+            &mut self.chunk.data,
+            id,
+            type_name,
+            SCHEMA_ENCODING,
+            data.as_bytes(),
+        );
+        self.schema_records
+            .extend_from_slice(&self.chunk.data[at..]);
         self.schemas.insert(schema, id);
         Ok(id)
     }
 
+    fn source_at(&mut self, source: &str) -> usize {
+        if let Some(&at) = self.source_at.get(source) {
+            return at;
+        }
+        let at = self.sources.len();
+        self.sources.push(Source {
+            name: source.to_owned(),
+            last_seq: u64::MAX,
+        });
+        self.source_at.insert(source.to_owned(), at);
+        at
+    }
+
     fn channel_id(&mut self, name: &str, source: &str, schema: u32) -> Result<u16, LogError> {
-        let k = key(name, source, schema);
-        if let Some(list) = self.channels.get(&k) {
-            if let Some(e) = list
-                .iter()
-                .find(|e| e.schema == schema && e.name == name && e.source == source)
-            {
-                return Ok(e.id);
+        let same = |e: &ChannelEntry| e.schema == schema && e.name == name && e.source == source;
+        if let Some(id) = self.last_channel {
+            if same(&self.channels[id as usize]) {
+                return Ok(id);
             }
         }
+        let k = key(name, source, schema);
+        if let Some(ids) = self.by_key.get(&k) {
+            if let Some(&id) = ids.iter().find(|&&id| same(&self.channels[id as usize])) {
+                self.last_channel = Some(id);
+                return Ok(id);
+            }
+        }
+        let Ok(id) = u16::try_from(self.channels.len()) else {
+            return Err(LogError::mcap(
+                &self.path,
+                "cannot add a channel to",
+                mcap::McapError::TooManyChannels,
+            ));
+        };
         let schema_id = self.schema_id(schema)?;
         let mut meta = BTreeMap::new();
         meta.insert("source".to_owned(), source.to_owned());
         meta.insert("schema_id".to_owned(), schema.to_string());
-        let r = self
-            .mcap()?
-            .add_channel(schema_id, name, MESSAGE_ENCODING, &meta);
-        let id = self.check("cannot add a channel to", r)?;
-        self.channels.entry(k).or_default().push(ChannelEntry {
+        let at = self.chunk.data.len();
+        encode::channel(
+            &mut self.chunk.data,
+            id,
+            schema_id,
+            name,
+            MESSAGE_ENCODING,
+            &meta,
+        );
+        self.channel_records
+            .extend_from_slice(&self.chunk.data[at..]);
+        let source_at = self.source_at(source);
+        self.channels.push(ChannelEntry {
             name: name.to_owned(),
             source: source.to_owned(),
             schema,
-            id,
+            source_at,
         });
+        self.per_channel.push(0);
+        self.by_key.entry(k).or_default().push(id);
+        self.last_channel = Some(id);
         Ok(id)
     }
 
     /// Logs one message frame received at `log_time` (ns since the epoch).
     /// Control frames and frames whose header does not decode are refused.
     pub fn write_frame(&mut self, log_time: u64, frame: &Frame) -> Result<(), LogError> {
+        if self.failed {
+            return Err(LogError::Failed {
+                path: self.path.display().to_string(),
+            });
+        }
         let header = frame.header().map_err(|e| LogError::BadFrame {
             reason: e.to_string(),
         })?;
-        let channel_id = self.channel_id(header.name, header.source, header.schema)?;
-        let msg = MessageHeader {
-            channel_id,
-            // MCAP's sequence is u32: the low bits; the full u64 is in the frame.
-            sequence: header.seq as u32,
-            log_time,
-            publish_time: header.stamp,
-        };
+        let channel = self.channel_id(header.name, header.source, header.schema)?;
         if let Some(gap) = &mut self.gap {
             gap.saw(header.source, header.seq);
         }
@@ -320,28 +407,51 @@ impl<W: Write + Seek> LogWriter<W> {
             self.last_stamp
                 .map_or(header.stamp, |s| s.max(header.stamp)),
         );
-        match self.last_seq.get_mut(header.source) {
-            Some(last) => {
-                if header.seq > *last + 1 {
-                    *self
-                        .stats
-                        .seq_gaps
-                        .entry(header.source.to_owned())
-                        .or_default() += header.seq - *last - 1;
-                }
-                *last = header.seq;
-            }
-            None => {
-                self.last_seq.insert(header.source.to_owned(), header.seq);
-            }
+        let source = &mut self.sources[self.channels[channel as usize].source_at];
+        // u64::MAX: not seen yet.
+        if source.last_seq != u64::MAX && header.seq > source.last_seq + 1 {
+            *self
+                .stats
+                .seq_gaps
+                .entry(source.name.clone())
+                .or_default() += header.seq - source.last_seq - 1;
         }
-        let r = self.mcap()?.write_to_known_channel(&msg, frame.as_bytes());
-        self.check("cannot write to", r)?;
+        source.last_seq = header.seq;
+        let c = &mut self.chunk;
+        let offset = c.data.len() as u64;
+        // MCAP's sequence is u32: the low bits; the full u64 is in the frame.
+        encode::message(
+            &mut c.data,
+            channel,
+            header.seq as u32,
+            log_time,
+            header.stamp,
+            frame.as_bytes(),
+        );
+        if c.index.len() <= channel as usize {
+            c.index.resize_with(channel as usize + 1, Vec::new);
+        }
+        c.index[channel as usize].push((log_time, offset));
+        c.start = c.start.min(log_time);
+        c.end = c.end.max(log_time);
+        c.messages += 1;
+        self.per_channel[channel as usize] += 1;
         self.stats.messages += 1;
         self.stats.bytes += frame.wire_len() as u64;
         self.stats.first_log_time.get_or_insert(log_time);
         self.stats.last_log_time = Some(log_time);
+        if self.chunk.data.len() >= self.chunk_size {
+            self.end_chunk()?;
+        }
         Ok(())
+    }
+
+    fn last_seq(&self) -> HashMap<String, u64> {
+        self.sources
+            .iter()
+            .filter(|s| s.last_seq != u64::MAX)
+            .map(|s| (s.name.clone(), s.last_seq))
+            .collect()
     }
 
     /// The link to the hub broke at `at` (ns): opens a gap from the newest
@@ -351,7 +461,7 @@ impl<W: Write + Seek> LogWriter<W> {
     pub fn begin_gap(&mut self, at: u64, reason: &str) -> Result<Option<Gap>, LogError> {
         let written = self.settle_gap(true)?;
         let start = self.last_stamp.map_or(at, |s| s.min(at));
-        self.gap = Some(PendingGap::open(start, reason, &self.last_seq));
+        self.gap = Some(PendingGap::open(start, reason, &self.last_seq()));
         Ok(written)
     }
 
@@ -389,26 +499,69 @@ impl<W: Write + Seek> LogWriter<W> {
         Ok(Some(gap))
     }
 
-    /// Ends the current chunk and pushes it to the OS.
+    /// Ends the current chunk and waits until the sink has pushed
+    /// everything to the OS.
     pub fn flush(&mut self) -> Result<(), LogError> {
-        let r = self.mcap()?.flush();
-        self.check("cannot flush", r)
+        self.end_chunk()?;
+        self.send(Job::Flush)?;
+        match self.acks.recv() {
+            Ok(()) => Ok(()),
+            Err(_) => Err(self.sink_error()),
+        }
     }
 
-    fn finish_inner(&mut self) -> Result<WriteStats, LogError> {
+    /// The summary, written once; the stream back when the sink gives it.
+    fn finish_inner(&mut self) -> Result<(WriteStats, Option<W>), LogError> {
         // A gap still open is recorded with what is known.
         self.settle_gap(true)?;
-        let r = self.mcap()?.finish();
-        self.check("cannot finish", r)?;
-        Ok(self.stats.clone())
+        self.end_chunk()?;
+        let stats = Statistics {
+            messages: self.stats.messages,
+            schemas: self.schemas.len() as u16,
+            channels: self.channels.len() as u32,
+            start: self.stats.first_log_time.unwrap_or(0),
+            end: self.stats.last_log_time.unwrap_or(0),
+            per_channel: std::mem::take(&mut self.per_channel),
+            ..Statistics::default()
+        };
+        let summary = Summary {
+            schemas: std::mem::take(&mut self.schema_records),
+            channels: std::mem::take(&mut self.channel_records),
+            stats,
+        };
+        self.send(Job::Finish(summary))?;
+        self.jobs = None;
+        let out = match self.sink.take().map(JoinHandle::join) {
+            Some(Ok(r)) => r,
+            Some(Err(_)) => Err(LogError::io(
+                &self.path,
+                "cannot write",
+                std::io::Error::other("the writing thread panicked"),
+            )),
+            None => Err(LogError::Failed {
+                path: self.path.display().to_string(),
+            }),
+        };
+        self.failed = true; // nothing more goes in
+        Ok((self.stats.clone(), out?))
     }
 
     /// Writes the summary; the caller keeps the stream.
     pub fn finish(mut self) -> Result<(WriteStats, W), LogError> {
-        let stats = self.finish_inner()?;
-        let mcap = self.mcap.take().ok_or_else(|| LogError::Failed {
+        let (stats, out) = self.finish_inner()?;
+        let out = out.ok_or_else(|| LogError::Failed {
             path: self.path.display().to_string(),
         })?;
-        Ok((stats, mcap.into_inner().inner))
+        Ok((stats, out))
+    }
+}
+
+impl<W: Write + Send + 'static> Drop for LogWriter<W> {
+    /// A writer dropped open still ends its file with a summary, as the
+    /// mcap crate's did.
+    fn drop(&mut self) {
+        if !self.failed && self.sink.is_some() {
+            let _ = self.finish_inner();
+        }
     }
 }
