@@ -9,10 +9,17 @@ Each round measures, one after the other on the same machine:
     `oberon log info --json` gives what it wrote, its drops, and the receive
     time of its last message: logged rate = BENCH_DATA / (last - flood start);
   - playback: `oberon play LOG --rate 0` of the lz4 log through a fresh hub
-    to one `bench-role sink` (its count and first-to-last rate).
+    to one `bench-role sink` (its count and first-to-last rate);
+  - large frames (--big-count frames of --big-size bytes, lz4): the logged
+    rate in MB/s.
+
+With --base OTHER_BINARY every logger, playback and large-frame run is made
+with the base binary too, interleaved (base, then candidate) in each round,
+so that an A/B on a loaded machine compares runs a few seconds apart.
 
 Usage: scripts/bench_logger.py [--count N] [--size B] [--rounds R]
        [--compressions lz4,none,zstd] [--oberon target/release/oberon]
+       [--base /tmp/oberon-base] [--big-count 20000] [--big-size 100000]
 Prints one JSON object per measurement, then the medians and ratios.
 """
 
@@ -90,33 +97,36 @@ def log_info(oberon, path):
     return json.loads(out.stdout)
 
 
-def logger_run(args, compression, keep_dir):
-    hub = Hub(args.oberon)
+def logger_run(args, oberon, compression, keep_dir, count=None, size=None):
+    count = count or args.count
+    size = size or args.size
+    hub = Hub(oberon)
     logs = tempfile.mkdtemp(prefix=f"bench-logger-{compression}-")
     logger = subprocess.Popen(
-        [args.oberon, "logger", "--hub", hub.addr, "--log-dir", logs,
+        [oberon, "logger", "--hub", hub.addr, "--log-dir", logs,
          "--compression", compression],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
     )
     hub.wait_for(lambda names: "logger" in names)
     flood = subprocess.run(
-        [args.oberon, "bench-role", "flood", "--hub", hub.addr, "--peers", "0",
-         "--count", str(args.count), "--size", str(args.size)],
+        [oberon, "bench-role", "flood", "--hub", hub.addr, "--peers", "0",
+         "--count", str(count), "--size", str(size)],
         capture_output=True, text=True, check=True,
     )
     sent = json.loads(flood.stdout.strip().splitlines()[-1])
     logger.send_signal(signal.SIGINT)
     files = logger.communicate(timeout=300)[0].split()
     hub.stop()
-    info = log_info(args.oberon, files[-1])
+    info = log_info(oberon, files[-1])
     data = sum(c["count"] for c in info["channels"] if c["name"] == "BENCH_DATA")
     secs = (info["end"] - sent["start_ns"]) / 1e9
     result = {
-        "what": f"logger {compression}",
+        "what": f"logger {compression}" + (f" {size} B" if size != args.size else ""),
         "logged": data,
         "sent": sent["sent"],
         "drops": info.get("drops"),
         "msgs_per_s": data / secs if secs > 0 else None,
+        "mb_per_s": data * size / secs / 1e6 if secs > 0 else None,
         "flood_msgs_per_s": sent["sent"] / ((sent["end_ns"] - sent["start_ns"]) / 1e9),
         "file_bytes": info["size"],
         "log": files[-1],
@@ -126,15 +136,15 @@ def logger_run(args, compression, keep_dir):
     return result, logs
 
 
-def play_run(args, log):
-    hub = Hub(args.oberon)
+def play_run(oberon, log):
+    hub = Hub(oberon)
     sink = subprocess.Popen(
-        [args.oberon, "bench-role", "sink", "--hub", hub.addr],
+        [oberon, "bench-role", "sink", "--hub", hub.addr],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
     )
     assert sink.stdout.readline().strip() == "ready"
     subprocess.run(
-        [args.oberon, "play", log, "--hub", hub.addr, "--rate", "0", "--force"],
+        [oberon, "play", log, "--hub", hub.addr, "--rate", "0", "--force"],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True,
     )
     report = json.loads(sink.communicate(timeout=60)[0].strip().splitlines()[-1])
@@ -154,26 +164,36 @@ def main():
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--compressions", default="lz4,none,zstd")
     p.add_argument("--oberon", default="target/release/oberon")
+    p.add_argument("--base", help="a base binary, run interleaved with --oberon")
     p.add_argument("--no-play", action="store_true")
+    p.add_argument("--big-count", type=int, default=20_000,
+                   help="frames of --big-size bytes (0: no large-frame run)")
+    p.add_argument("--big-size", type=int, default=100_000)
     args = p.parse_args()
+    bins = [("", args.oberon)] if not args.base else [("base ", args.base), ("", args.oberon)]
     results = []
-    for round_ in range(args.rounds):
-        r = baseline(args)
-        r.update(round=round_, load=load())
+
+    def note(r, round_, tag, **extra):
+        r.update(round=round_, load=load(), **extra)
+        r["what"] = tag + r["what"]
         print(json.dumps(r), flush=True)
         results.append(r)
+
+    for round_ in range(args.rounds):
+        note(baseline(args), round_, "")
         for c in args.compressions.split(","):
-            keep = c == "lz4" and not args.no_play
-            r, logs = logger_run(args, c, keep)
-            r.update(round=round_, load=load())
-            print(json.dumps(r), flush=True)
-            results.append(r)
-            if keep:
-                pr = play_run(args, r["log"])
-                pr.update(round=round_, load=load(), messages_in_log=r["logged"])
-                print(json.dumps(pr), flush=True)
-                results.append(pr)
-                shutil.rmtree(logs, ignore_errors=True)
+            for tag, oberon in bins:
+                keep = c == "lz4" and not args.no_play
+                r, logs = logger_run(args, oberon, c, keep)
+                note(r, round_, tag)
+                if keep:
+                    pr = play_run(oberon, r["log"])
+                    note(pr, round_, tag, messages_in_log=r["logged"])
+                    shutil.rmtree(logs, ignore_errors=True)
+        if args.big_count:
+            for tag, oberon in bins:
+                r, _ = logger_run(args, oberon, "lz4", False, args.big_count, args.big_size)
+                note(r, round_, tag)
     print("medians:", file=sys.stderr)
     base = statistics.median(r["msgs_per_s"] for r in results if r["what"] == "hub 1->1")
     for what in dict.fromkeys(r["what"] for r in results):
@@ -182,10 +202,14 @@ def main():
         extra = ""
         if "drops" in rs[0]:
             extra = f"  drops {[r['drops'] for r in rs]}  logged {[r['logged'] for r in rs]}"
+            mb = statistics.median(r["mb_per_s"] for r in rs)
+            extra = f"  {mb:,.0f} MB/s" + extra
         if "received" in rs[0]:
             extra = f"  received {[r['received'] for r in rs]}"
-        print(f"  {what:<16} {rate:>12,.0f} msgs/s  {rate / base:.2f}x hub{extra}",
+        print(f"  {what:<24} {rate:>12,.0f} msgs/s  {rate / base:.2f}x hub{extra}",
               file=sys.stderr)
+    print(f"  load averages {[tuple(round(x, 2) for x in r['load']) for r in results]}",
+          file=sys.stderr)
 
 
 if __name__ == "__main__":
