@@ -11,7 +11,12 @@ Each round measures, one after the other on the same machine:
   - playback: `oberon play LOG --rate 0` of the lz4 log through a fresh hub
     to one `bench-role sink` (its count and first-to-last rate);
   - large frames (--big-count frames of --big-size bytes, lz4): the logged
-    rate in MB/s.
+    rate in MB/s;
+  - timing at --rate 1: a log of --timing-count messages 1-10 ms apart
+    (irregular) is played through a hub to a logger, and the receive-time
+    gaps of that log are compared with the original's (median and p99 of
+    |error|), beside this host's sleep lateness measured meanwhile (plain
+    1-10 ms sleeps; Python's own overhead, tens of us, is in it).
 
 With --base OTHER_BINARY every logger, playback and large-frame run is made
 with the base binary too, interleaved (base, then candidate) in each round,
@@ -157,6 +162,93 @@ def play_run(oberon, log):
     }
 
 
+def lcg_gaps(n):
+    x, out = 12345, []
+    for _ in range(n):
+        x = (x * 6364136223846793005 + 1442695040888963407) % 2**64
+        out.append(1_000_000 + (x >> 33) % 9_000_000)
+    return out
+
+
+def sleep_lateness(stop):
+    late = []
+    gaps = lcg_gaps(100_000)
+    i = 0
+    while not stop.is_set():
+        d = gaps[i % len(gaps)] / 1e9
+        i += 1
+        t = time.perf_counter()
+        time.sleep(d)
+        late.append(time.perf_counter() - t - d)
+    return late
+
+
+def pct(xs, q):
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(len(xs) * q))]
+
+
+def export_t(oberon, log):
+    out = subprocess.run([oberon, "log", "export", log], capture_output=True,
+                         text=True, check=True).stdout
+    lines = [json.loads(l) for l in out.splitlines() if l.strip()]
+    return [l for l in lines if l["name"] == "BENCH_DATA"]
+
+
+def timing_run(args, oberon):
+    import threading
+    work = tempfile.mkdtemp(prefix="bench-timing-")
+    # A source log: a short flood, logged, re-timed 1-10 ms apart.
+    r, logs = logger_run(args, oberon, "lz4", True, args.timing_count, args.size)
+    lines = export_t(oberon, r["log"])
+    shutil.rmtree(logs, ignore_errors=True)
+    t = lines[0]["t"]
+    for line, gap in zip(lines, lcg_gaps(len(lines))):
+        line["t"] = t
+        t += gap
+    jsonl = os.path.join(work, "src.jsonl")
+    with open(jsonl, "w") as f:
+        f.writelines(json.dumps(l) + "\n" for l in lines)
+    src = os.path.join(work, "src.mcap")
+    subprocess.run([oberon, "log", "import", jsonl, src], check=True,
+                   capture_output=True)
+    want = [l["t"] for l in export_t(oberon, src)]
+    # Played at 1x to a logger.
+    hub = Hub(oberon)
+    out_dir = os.path.join(work, "out")
+    logger = subprocess.Popen(
+        [oberon, "logger", "--hub", hub.addr, "--log-dir", out_dir, "--compression", "lz4"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+    )
+    hub.wait_for(lambda names: "logger" in names)
+    stop = threading.Event()
+    late = []
+    probe = threading.Thread(target=lambda: late.extend(sleep_lateness(stop)))
+    probe.start()
+    subprocess.run([oberon, "play", src, "--hub", hub.addr, "--rate", "1", "--force"],
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    stop.set()
+    probe.join()
+    time.sleep(0.3)
+    logger.send_signal(signal.SIGINT)
+    files = logger.communicate(timeout=60)[0].split()
+    hub.stop()
+    got = [l["t"] for l in export_t(oberon, files[-1])]
+    shutil.rmtree(work, ignore_errors=True)
+    errs = [abs((b1 - b0) - (a1 - a0))
+            for (a0, a1), (b0, b1) in zip(zip(want, want[1:]), zip(got, got[1:]))]
+    return {
+        "what": "play --rate 1 timing",
+        "messages": len(want),
+        "received": len(got),
+        "msgs_per_s": 0,
+        "err_median_us": pct(errs, 0.5) / 1e3,
+        "err_p99_us": pct(errs, 0.99) / 1e3,
+        "sleep_late_median_us": pct(late, 0.5) * 1e6,
+        "sleep_late_p99_us": pct(late, 0.99) * 1e6,
+    }
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--count", type=int, default=10_000_000)
@@ -169,6 +261,8 @@ def main():
     p.add_argument("--big-count", type=int, default=20_000,
                    help="frames of --big-size bytes (0: no large-frame run)")
     p.add_argument("--big-size", type=int, default=100_000)
+    p.add_argument("--timing-count", type=int, default=1_000,
+                   help="messages of the --rate 1 timing run (0: none)")
     args = p.parse_args()
     bins = [("", args.oberon)] if not args.base else [("base ", args.base), ("", args.oberon)]
     results = []
@@ -194,6 +288,9 @@ def main():
             for tag, oberon in bins:
                 r, _ = logger_run(args, oberon, "lz4", False, args.big_count, args.big_size)
                 note(r, round_, tag)
+        if args.timing_count:
+            for tag, oberon in bins:
+                note(timing_run(args, oberon), round_, tag)
     print("medians:", file=sys.stderr)
     base = statistics.median(r["msgs_per_s"] for r in results if r["what"] == "hub 1->1")
     for what in dict.fromkeys(r["what"] for r in results):
@@ -206,6 +303,15 @@ def main():
             extra = f"  {mb:,.0f} MB/s" + extra
         if "received" in rs[0]:
             extra = f"  received {[r['received'] for r in rs]}"
+        if "err_p99_us" in rs[0]:
+            print(f"  {what:<24} spacing error median "
+                  f"{statistics.median(r['err_median_us'] for r in rs):.0f} us, p99 "
+                  f"{statistics.median(r['err_p99_us'] for r in rs):.0f} us; host sleep "
+                  f"lateness median {statistics.median(r['sleep_late_median_us'] for r in rs):.0f}"
+                  f" us, p99 {statistics.median(r['sleep_late_p99_us'] for r in rs):.0f} us"
+                  f"  received {[r['received'] for r in rs]} of {rs[0]['messages']}",
+                  file=sys.stderr)
+            continue
         print(f"  {what:<24} {rate:>12,.0f} msgs/s  {rate / base:.2f}x hub{extra}",
               file=sys.stderr)
     print(f"  load averages {[tuple(round(x, 2) for x in r['load']) for r in results]}",
