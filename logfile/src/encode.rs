@@ -108,7 +108,14 @@ pub fn channel(
 
 /// A Message record: written field by field, with no length pass, as it
 /// runs once per logged frame.
-pub fn message(out: &mut Vec<u8>, channel: u16, sequence: u32, log: u64, publish: u64, data: &[u8]) {
+pub fn message(
+    out: &mut Vec<u8>,
+    channel: u16,
+    sequence: u32,
+    log: u64,
+    publish: u64,
+    data: &[u8],
+) {
     out.reserve(MESSAGE_HEAD + data.len());
     out.push(OP_MESSAGE);
     u64le(out, (MESSAGE_HEAD - 9 + data.len()) as u64);

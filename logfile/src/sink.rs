@@ -255,7 +255,8 @@ impl<W: Write> Sink<W> {
         let index_start = self.pos;
         for (id, entries) in chunk.index.iter().enumerate() {
             if !entries.is_empty() {
-                self.offsets.push((id as u16, index_start + head.len() as u64));
+                self.offsets
+                    .push((id as u16, index_start + head.len() as u64));
                 encode::message_index(&mut head, id as u16, entries);
             }
         }

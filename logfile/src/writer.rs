@@ -192,7 +192,9 @@ impl<W: Write + Send + 'static> LogWriter<W> {
             .map_err(|e| LogError::io(path, "cannot start the writing thread of", e))?;
         let mut w = LogWriter {
             path: path.to_owned(),
-            chunk_size: usize::try_from(opts.chunk_size).unwrap_or(usize::MAX).max(1),
+            chunk_size: usize::try_from(opts.chunk_size)
+                .unwrap_or(usize::MAX)
+                .max(1),
             jobs: Some(jobs),
             recycle,
             acks,
@@ -410,11 +412,8 @@ impl<W: Write + Send + 'static> LogWriter<W> {
         let source = &mut self.sources[self.channels[channel as usize].source_at];
         // u64::MAX: not seen yet.
         if source.last_seq != u64::MAX && header.seq > source.last_seq + 1 {
-            *self
-                .stats
-                .seq_gaps
-                .entry(source.name.clone())
-                .or_default() += header.seq - source.last_seq - 1;
+            *self.stats.seq_gaps.entry(source.name.clone()).or_default() +=
+                header.seq - source.last_seq - 1;
         }
         source.last_seq = header.seq;
         let c = &mut self.chunk;

@@ -127,3 +127,83 @@ fn writer_reports_a_full_device() {
     let again = w.write_frame(0, &frames(1)[0].1).expect_err("stays failed");
     assert!(again.to_string().contains("/dev/full"));
 }
+
+/// The summary, chunk indexes and message indexes of our own chunk path,
+/// as the mcap crate's reader follows them: every message index entry
+/// must lead to its message.
+#[test]
+fn the_summary_and_message_indexes_lead_the_mcap_crate_to_every_message() {
+    let all = frames(500);
+    for compression in [Compression::Lz4, Compression::Zstd, Compression::None] {
+        let opts = WriterOptions {
+            chunk_size: 2048,
+            compression,
+            ..WriterOptions::default()
+        };
+        let mut w =
+            LogWriter::new(Cursor::new(Vec::new()), Path::new("mem.mcap"), &opts).expect("writer");
+        for (i, (t, f)) in all.iter().enumerate() {
+            w.write_frame(*t, f).expect("write");
+            if i == 250 {
+                let mut meta = std::collections::BTreeMap::new();
+                meta.insert("k".to_owned(), "v".to_owned());
+                w.write_metadata("mid", meta).expect("metadata");
+            }
+        }
+        let (_, out) = w.finish().expect("finish");
+        let bytes = out.into_inner();
+        let summary = mcap::Summary::read(&bytes)
+            .expect("summary")
+            .expect("a summary");
+        let stats = summary.stats.as_ref().expect("statistics");
+        assert_eq!(stats.message_count, 500, "{compression:?}");
+        assert_eq!(stats.metadata_count, 1);
+        assert_eq!(summary.channels.len(), 2, "one channel per source");
+        assert!(summary.chunk_indexes.len() > 10, "small chunks: many");
+        let mut found = 0;
+        for chunk in &summary.chunk_indexes {
+            let indexes = summary
+                .read_message_indexes(&bytes, chunk)
+                .expect("message indexes");
+            for (channel, entries) in indexes {
+                for e in entries {
+                    let m = summary
+                        .seek_message(&bytes, chunk, &e)
+                        .expect("the entry leads to a message");
+                    assert_eq!(m.channel.id, channel.id);
+                    assert_eq!(m.log_time, e.log_time);
+                    found += 1;
+                }
+            }
+        }
+        assert_eq!(found, 500, "{compression:?}");
+        // And the stream, record by record, with its CRCs.
+        let mut n = 0;
+        for m in mcap::MessageStream::new(&bytes).expect("stream") {
+            m.expect("message");
+            n += 1;
+        }
+        assert_eq!(n, 500);
+    }
+}
+
+/// A writer dropped without `finish` still ends its file with a summary.
+#[test]
+fn a_dropped_writer_still_writes_its_summary() {
+    let dir = std::env::temp_dir().join(format!("logfile-drop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("a.mcap");
+    let _ = std::fs::remove_file(&path);
+    {
+        let mut w = LogWriter::create(&path, &WriterOptions::default()).expect("create");
+        for (t, f) in frames(20) {
+            w.write_frame(t, &f).expect("write");
+        }
+    }
+    let bytes = std::fs::read(&path).expect("read");
+    let summary = mcap::Summary::read(&bytes)
+        .expect("summary")
+        .expect("a summary");
+    assert_eq!(summary.stats.expect("statistics").message_count, 20);
+    let _ = std::fs::remove_dir_all(&dir);
+}
