@@ -7,7 +7,8 @@ Each round measures, one after the other on the same machine:
     `oberon bench-role flood --peers 0` of COUNT messages; the logger is
     stopped (SIGINT: it drains what the hub had routed to it) and the log's
     `oberon log info --json` gives what it wrote, its drops, and the receive
-    time of its last message: logged rate = BENCH_DATA / (last - flood start);
+    time of its last message: logged rate = BENCH_DATA / (last - flood start),
+    and the logger's CPU time (user + sys) per logged message;
   - playback: `oberon play LOG --rate 0` of the lz4 log through a fresh hub
     to one `bench-role sink` (its count and first-to-last rate);
   - large frames (--big-count frames of --big-size bytes, lz4): the logged
@@ -31,6 +32,7 @@ Prints one JSON object per measurement, then the medians and ratios.
 import argparse
 import json
 import os
+import resource
 import shutil
 import signal
 import socket
@@ -119,8 +121,12 @@ def logger_run(args, oberon, compression, keep_dir, count=None, size=None):
         capture_output=True, text=True, check=True,
     )
     sent = json.loads(flood.stdout.strip().splitlines()[-1])
+    # The logger's own CPU time: the only child reaped in between.
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     logger.send_signal(signal.SIGINT)
     files = logger.communicate(timeout=300)[0].split()
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     hub.stop()
     info = log_info(oberon, files[-1])
     data = sum(c["count"] for c in info["channels"] if c["name"] == "BENCH_DATA")
@@ -134,6 +140,7 @@ def logger_run(args, oberon, compression, keep_dir, count=None, size=None):
         "mb_per_s": data * size / secs / 1e6 if secs > 0 else None,
         "flood_msgs_per_s": sent["sent"] / ((sent["end_ns"] - sent["start_ns"]) / 1e9),
         "file_bytes": info["size"],
+        "cpu_us_per_msg": cpu / data * 1e6 if data else None,
         "log": files[-1],
     }
     if not keep_dir:
@@ -300,7 +307,8 @@ def main():
         if "drops" in rs[0]:
             extra = f"  drops {[r['drops'] for r in rs]}  logged {[r['logged'] for r in rs]}"
             mb = statistics.median(r["mb_per_s"] for r in rs)
-            extra = f"  {mb:,.0f} MB/s" + extra
+            cpu = statistics.median(r["cpu_us_per_msg"] for r in rs)
+            extra = f"  {mb:,.0f} MB/s  logger CPU {cpu:.2f} us/msg" + extra
         if "received" in rs[0]:
             extra = f"  received {[r['received'] for r in rs]}"
         if "err_p99_us" in rs[0]:

@@ -1,7 +1,8 @@
 //! The logger's writing thread: batches of frames in, MCAP files out,
 //! with rotation, flushes, gap records and the end record of each file.
-//! It runs on a thread of its own so that writing and compressing share the
-//! machine's cores with receiving.
+//! It runs on a thread of its own so that encoding shares the machine's
+//! cores with receiving; the log writer compresses and writes each chunk
+//! on a further thread (`oberon_logfile`'s sink), pipelined with encoding.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

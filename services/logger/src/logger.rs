@@ -2,9 +2,9 @@
 //! with a large queue and write every frame, as received, to an MCAP file
 //! in the log directory.
 //!
-//! Receiving runs on a task of its own ([`crate::receive`]); writing and
-//! compressing on a thread of their own ([`crate::log_files`]), so the two
-//! share the machine's cores. The log time (receive time) of a batch's
+//! Receiving runs on a task of its own ([`crate::receive`]); encoding on a
+//! thread of its own ([`crate::log_files`]), and compressing and writing
+//! on the log writer's sink thread, so the three share the machine's cores. The log time (receive time) of a batch's
 //! frames is the moment it was taken. The file is flushed (chunk closed
 //! and handed to the OS) every `flush_interval`, so a SIGKILL loses at most
 //! that much. A write error (disk full...) is published in LOGGER_STATUS
