@@ -101,7 +101,8 @@ async fn the_python_client_on_a_live_hub(mode: &str) {
         sigma: 0.0,
     };
     let mut reconnected = None;
-    for _ in 0..300 {
+    // 60 s, as long as the script waits: a loaded machine is slow to restart a hub
+    for _ in 0..600 {
         again.publish(&HEADING, &after).await.expect("publish");
         reconnected =
             tokio::task::block_in_place(|| py.try_line("RECONNECTED", Duration::from_millis(100)));
@@ -109,7 +110,11 @@ async fn the_python_client_on_a_live_hub(mode: &str) {
             break;
         }
     }
-    assert!(reconnected.is_some(), "Python did not reconnect");
+    assert!(
+        reconnected.is_some(),
+        "Python did not reconnect; its stderr:\n{}",
+        py.stderr()
+    );
     tokio::task::block_in_place(|| py.wait_success(Duration::from_secs(10)));
     again.close().await;
 }

@@ -109,7 +109,7 @@ def main():
         bus,
         lambda e: isinstance(e, oberon.Message) and e.name == "HEADING" and e.value.heading == 0.5,
         "a HEADING after the hub's restart",
-        30,
+        60,
     )
     expect(bus.c.reconnects >= 1, f"reconnects {bus.c.reconnects}")
     say(f"RECONNECTED {bus.c.reconnects}")

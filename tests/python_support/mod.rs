@@ -109,7 +109,8 @@ impl Driven {
         }
     }
 
-    fn stderr(&self) -> String {
+    /// What the script wrote to stderr so far.
+    pub fn stderr(&self) -> String {
         std::thread::sleep(Duration::from_millis(200));
         self.errors.try_iter().collect::<Vec<_>>().join("\n")
     }
