@@ -223,7 +223,16 @@ impl Hub {
         let router =
             router::Router::new(self.local_addr.to_string(), bridge_end, self.config.clone());
         let gates = Arc::new(gates::Gates::default());
-        let router = router.run(events_rx, shutdown);
+        // The router is a task of its own, not part of this future: on a
+        // current-thread runtime a reader waking a spawned task goes to
+        // the run queue, while waking the `block_on` future costs a
+        // non-blocking poll of the driver (an `epoll_wait`) first, on
+        // every frame (docs/performance.md, "Wake-ups per hop").
+        let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
+        let router = tokio::spawn(router.run(events_rx, async {
+            let _ = stop_rx.await;
+        }));
+        tokio::pin!(shutdown);
         let accept = async {
             loop {
                 match self.listener.accept().await {
@@ -249,9 +258,12 @@ impl Hub {
             }
         };
         tokio::select! {
-            _ = router => {}
+            _ = &mut shutdown => {}
             _ = accept => {}
         }
+        // The router closes every link's queue on its way out.
+        let _ = stop_tx.send(());
+        let _ = router.await;
     }
 }
 

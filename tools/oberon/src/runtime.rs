@@ -12,6 +12,20 @@ pub fn block_on<F: Future>(future: F) -> anyhow::Result<F::Output> {
     Ok(runtime.block_on(future))
 }
 
+/// As [`block_on`], with `future` as a spawned task rather than the
+/// runtime's own future: a task woken by another (a subscriber by the
+/// client's reader) then runs from the run queue, without the non-blocking
+/// poll of the driver (an `epoll_wait`) that waking the `block_on` future
+/// costs on a current-thread runtime; one syscall less per message.
+pub fn block_on_task<F>(future: F) -> anyhow::Result<F::Output>
+where
+    F: Future + Send + 'static,
+    F::Output: Send + 'static,
+{
+    block_on(async move { tokio::spawn(future).await })?
+        .map_err(|e| anyhow::anyhow!("the task failed: {e}"))
+}
+
 pub use oberon_app::signal::shutdown_signal;
 
 /// Completes at `deadline`, or never without one (`--duration` unset).

@@ -195,7 +195,7 @@ pub fn run_role(args: RoleArgs) -> anyhow::Result<()> {
         }
     };
     if !needs_zenoh_runtime {
-        return crate::runtime::block_on(role)?;
+        return crate::runtime::block_on_task(role)?;
     }
     // zenoh needs a multi-thread runtime.
     let runtime = tokio::runtime::Builder::new_multi_thread()
