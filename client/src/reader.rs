@@ -56,6 +56,8 @@ pub struct FrameReader<R> {
     /// When the last read returned: bytes left after a frame arrived then,
     /// so the clock is read once per read, not once per frame.
     last_read: Instant,
+    /// The last read took all the room it was given: more may be waiting.
+    filled: bool,
 }
 
 impl<R: AsyncRead + Unpin> FrameReader<R> {
@@ -75,6 +77,7 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
             frame_deadline: DEFAULT_FRAME_DEADLINE,
             begun,
             last_read: now,
+            filled: false,
         }
     }
 
@@ -158,6 +161,7 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
         }
         // TLS reports a close without close_notify as UnexpectedEof: still a
         // close (frames delimit themselves, so a cut one is seen below).
+        let room = self.buf.capacity() - self.buf.len();
         let read = match tokio::time::timeout(wait, self.stream.read_buf(&mut self.buf)).await {
             Ok(Err(e)) if e.kind() == io::ErrorKind::UnexpectedEof => Ok(Ok(0)),
             other => other,
@@ -167,7 +171,8 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
             Ok(Ok(0)) => Err(ReadError::ClosedInFrame {
                 buffered: self.buf.len(),
             }),
-            Ok(Ok(_)) => {
+            Ok(Ok(n)) => {
+                self.filled = n == room;
                 self.last_read = Instant::now();
                 self.begun.get_or_insert(self.last_read);
                 Ok(())
@@ -179,6 +184,13 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
             }),
             Err(_) => Err(ReadError::Idle(idle)),
         }
+    }
+
+    /// Whether the last [`fill`](Self::fill) took all the room it had: a
+    /// sign that more bytes were waiting (a flood), which a reader may use
+    /// to batch before it writes.
+    pub fn last_read_filled(&self) -> bool {
+        self.filled
     }
 
     /// The next frame, reading as needed; `idle` bounds each wait.

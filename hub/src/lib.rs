@@ -2,9 +2,12 @@
 //! CMessages by broadcast and point to point through per-process filters,
 //! manages joins and leaves, and publishes its own status.
 //!
-//! One router task owns all routing state (`router.rs`); link tasks only
-//! read frames and write queues (`link.rs`). The hub decodes headers only
-//! and forwards frame bytes unchanged. It must not decode payloads.
+//! All routing state is one router behind a lock (`router.rs`): a link's
+//! reader routes its own frames under it and writes to idle receivers;
+//! the event task (spawned, never the `block_on` future) handles joins,
+//! leaves, the bridge and the tick. `link.rs` reads and writes,
+//! `queue.rs` bounds every receiver. The hub decodes headers only and
+//! forwards frame bytes unchanged. It must not decode payloads.
 
 pub mod bridge;
 mod events;
@@ -220,8 +223,11 @@ impl Hub {
                 tracing::error!("{reason}");
             });
         }
-        let router =
-            router::Router::new(self.local_addr.to_string(), bridge_end, self.config.clone());
+        let router = Arc::new(std::sync::Mutex::new(router::Router::new(
+            self.local_addr.to_string(),
+            bridge_end,
+            self.config.clone(),
+        )));
         let gates = Arc::new(gates::Gates::default());
         // The router is a task of its own, not part of this future: on a
         // current-thread runtime a reader waking a spawned task goes to
@@ -229,7 +235,8 @@ impl Hub {
         // non-blocking poll of the driver (an `epoll_wait`) first, on
         // every frame (docs/performance.md, "Wake-ups per hop").
         let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
-        let router = tokio::spawn(router.run(events_rx, async {
+        let shared = router.clone();
+        let router = tokio::spawn(router::run(router, events_rx, async {
             let _ = stop_rx.await;
         }));
         tokio::pin!(shutdown);
@@ -246,6 +253,7 @@ impl Hub {
                             events: events_tx.clone(),
                             budget: budget.clone(),
                             tls: self.tls.clone(),
+                            router: shared.clone(),
                         };
                         tokio::spawn(link::serve(stream, context, pass));
                     }

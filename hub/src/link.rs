@@ -1,16 +1,17 @@
-//! One client connection: handshake, then a reader that batches frames to
-//! the router and a writer that drains the link's queue. The handshake is
+//! One client connection: handshake, then a reader that routes its frames
+//! under the router's lock and a writer that drains the link's queue. The handshake is
 //! read with a frame limit of a few KiB and bounded fields.
 
+use std::future::Future;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
+use std::task::Poll;
 use std::time::Duration;
 
 use bytes::BytesMut;
 use oberon_client::reader::{FrameReader, ReadError};
 use oberon_client::stream::{ReadSide, WriteSide};
 use oberon_protocol::control::{Control, Hello, HelloReply, RefuseReason, MAX_HELLO_FRAME};
-use oberon_protocol::frame::Frame;
 use oberon_protocol::handshake::{self, HelloPolicy, Refusal as HelloRefusal};
 use oberon_protocol::names::{printable, MAX_PROCESS_NAME};
 use tokio::net::TcpStream;
@@ -37,6 +38,7 @@ pub(crate) struct Context {
     pub events: mpsc::Sender<Event>,
     pub budget: Arc<Budget>,
     pub tls: Option<Arc<Acceptor>>,
+    pub router: crate::router::Shared,
 }
 
 pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
@@ -45,6 +47,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         events,
         budget,
         tls,
+        router,
     } = context;
     let deadline = Instant::now() + HANDSHAKE_TIMEOUT;
     let address = stream
@@ -152,7 +155,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
                 queue.attach(direct);
             }
             tokio::select! {
-                r = read_loop(link, reader, &ping_timeout, &events) => r,
+                r = read_loop(link, reader, &ping_timeout, &router) => r,
                 r = write_loop(&queue, &mut write_half) => (r, false),
             }
         }
@@ -203,35 +206,56 @@ fn check_hello(hello: &Hello, config: &HubConfig) -> Result<(), HelloRefusal> {
     handshake::check_hello(hello, &policy)
 }
 
-/// Reads and batches frames for the router. Returns why the link ended and
+/// Reads frames and routes them here, under the router's lock (no hop to
+/// another task on the latency path). The receivers' sockets are written
+/// once the reader has nothing more to read at once: a read that filled
+/// its buffer is followed by one more that does not wait, so a flood is
+/// routed in batches (one write per receiver per batch) while a lone frame
+/// is written as soon as it is routed. Returns why the link ended and
 /// whether it was a protocol error.
 async fn read_loop(
     link: LinkId,
     mut reader: FrameReader<ReadSide>,
     ping_timeout: &AtomicU64,
-    events: &mpsc::Sender<Event>,
+    router: &crate::router::Shared,
 ) -> (String, bool) {
     loop {
-        let mut frames: Vec<Frame> = Vec::new();
         let mut violation = None;
-        loop {
-            match reader.next_buffered() {
-                Ok(Some(frame)) => frames.push(frame),
-                Ok(None) => break,
-                Err(e) => {
-                    violation = Some(format!("malformed frame: {e}"));
-                    break;
-                }
+        let frames = std::iter::from_fn(|| match reader.next_buffered() {
+            Ok(frame) => frame,
+            Err(e) => {
+                violation = Some(format!("malformed frame: {e}"));
+                None
             }
-        }
-        if !frames.is_empty() && events.send(Event::Frames { link, frames }).await.is_err() {
-            return ("hub shutting down".into(), false);
-        }
+        });
+        crate::router::lock(router).frames(link, frames);
         if let Some(reason) = violation {
+            crate::router::lock(router).flush_touched();
             return (reason, true);
         }
         let idle = Duration::from_millis(ping_timeout.load(Ordering::Relaxed));
-        match reader.fill(idle).await {
+        let read = if reader.last_read_filled() {
+            // More is likely waiting: look without waiting before writing.
+            let mut more = std::pin::pin!(reader.fill(idle));
+            match std::future::poll_fn(|cx| Poll::Ready(more.as_mut().poll(cx))).await {
+                Poll::Ready(read) => Some(read),
+                Poll::Pending => None,
+            }
+        } else {
+            None
+        };
+        let read = match read {
+            Some(Ok(())) => Ok(()),
+            other => {
+                // Nothing more at once, or the end: what was routed goes out.
+                crate::router::lock(router).flush_touched();
+                match other {
+                    Some(end) => end,
+                    None => reader.fill(idle).await,
+                }
+            }
+        };
+        match read {
             Ok(()) => {}
             Err(ReadError::Closed) => return ("closed by peer".into(), false),
             Err(ReadError::Idle(t)) => {

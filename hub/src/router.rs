@@ -1,10 +1,12 @@
-//! The router: one task that owns every routing table and counter. Link
-//! tasks send it events and drain the queues it fills; nothing here locks
-//! routing state or waits on a receiver.
+//! The router: every routing table and counter, behind one lock. A link's
+//! reader routes the frames it read itself, under the lock (no hop to
+//! another task on the latency path); joins, leaves, the bridge's frames
+//! and the tick come through the event task (`run`). Nothing here waits
+//! on a receiver, and the lock is never held across an await.
 
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use bytes::BytesMut;
@@ -61,6 +63,50 @@ const LOST_KEPT: usize = 1024;
 const INCIDENTS_KEPT: usize = 16;
 /// How often the hub pings every link and publishes HUB_STATUS.
 pub(crate) const TICK: Duration = Duration::from_secs(1);
+
+/// The router as the link readers and the event task share it. Every
+/// holder locks it for one batch and never across an await.
+pub(crate) type Shared = Arc<Mutex<Router>>;
+
+pub(crate) fn lock(router: &Shared) -> MutexGuard<'_, Router> {
+    router.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Serves the events that are not a link's frames (joins, leaves, the
+/// bridge) and the tick, until `shutdown` or every sender is gone.
+pub(crate) async fn run(
+    router: Shared,
+    mut events: mpsc::Receiver<Event>,
+    shutdown: impl std::future::Future<Output = ()>,
+) {
+    let mut tick = tokio::time::interval(TICK);
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    let mut batch = Vec::with_capacity(64);
+    tokio::pin!(shutdown);
+    loop {
+        tokio::select! {
+            n = events.recv_many(&mut batch, 64) => {
+                if n == 0 {
+                    break;
+                }
+                let mut r = lock(&router);
+                for event in batch.drain(..) {
+                    r.handle(event);
+                }
+                r.flush_touched();
+            }
+            _ = tick.tick() => {
+                let mut r = lock(&router);
+                r.tick();
+                r.flush_touched();
+            }
+            _ = &mut shutdown => break,
+        }
+    }
+    for link in lock(&router).links.values() {
+        link.queue.close("hub shutting down");
+    }
+}
 
 #[derive(Debug)]
 pub(crate) struct Router {
@@ -178,36 +224,29 @@ impl Router {
         }
     }
 
-    pub(crate) async fn run(
-        mut self,
-        mut events: mpsc::Receiver<Event>,
-        shutdown: impl std::future::Future<Output = ()>,
-    ) {
-        let mut tick = tokio::time::interval(TICK);
-        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
-        let mut batch = Vec::with_capacity(64);
-        tokio::pin!(shutdown);
-        loop {
-            tokio::select! {
-                n = events.recv_many(&mut batch, 64) => {
-                    if n == 0 {
-                        break;
-                    }
-                    for event in batch.drain(..) {
-                        self.handle(event);
-                    }
-                    self.flush_touched();
-                }
-                _ = tick.tick() => {
-                    self.tick();
-                    self.flush_touched();
-                }
-                _ = &mut shutdown => break,
+    /// Routes what a link's reader cut out of its buffer; the reader calls
+    /// this under the lock, then [`flush_touched`](Self::flush_touched)
+    /// once it has nothing more to read at once, so a frame reaches its
+    /// receivers' sockets in the task that read it.
+    pub(crate) fn frames(&mut self, link: LinkId, frames: impl Iterator<Item = Frame>) {
+        for frame in frames {
+            if !self.frame(link, frame) {
+                break;
             }
         }
-        for link in self.links.values() {
-            link.queue.close("hub shutting down");
+    }
+
+    /// One frame of `link`; false once the link is gone.
+    fn frame(&mut self, link: LinkId, frame: Frame) -> bool {
+        if !self.links.contains_key(&link) {
+            return false;
         }
+        if frame.is_control() {
+            self.control(link, &frame);
+        } else {
+            self.route(link, frame);
+        }
+        true
     }
 
     #[cfg(any(test, feature = "bench-harness"))]
@@ -225,7 +264,7 @@ impl Router {
         self.handle(Event::Frames { link, frames });
     }
 
-    fn handle(&mut self, event: Event) {
+    pub(crate) fn handle(&mut self, event: Event) {
         match event {
             Event::Join {
                 hello,
@@ -238,13 +277,8 @@ impl Router {
             }
             Event::Frames { link, frames } => {
                 for frame in frames {
-                    if !self.links.contains_key(&link) {
+                    if !self.frame(link, frame) {
                         break;
-                    }
-                    if frame.is_control() {
-                        self.control(link, &frame);
-                    } else {
-                        self.route(link, frame);
                     }
                 }
             }
@@ -386,7 +420,7 @@ impl Router {
         });
     }
 
-    fn flush_touched(&mut self) {
+    pub(crate) fn flush_touched(&mut self) {
         for queue in self.touched.drain(..) {
             queue.flush_now();
         }
@@ -583,7 +617,7 @@ impl Router {
         }
     }
 
-    fn tick(&mut self) {
+    pub(crate) fn tick(&mut self) {
         let now = Instant::now();
         let ids: Vec<LinkId> = self.links.keys().copied().collect();
         for id in ids {
