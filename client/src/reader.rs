@@ -8,11 +8,13 @@
 //! begun must be whole within the frame deadline, however the peer drips it.
 
 use std::io;
+use std::pin::Pin;
 use std::time::{Duration, Instant};
 
 use bytes::BytesMut;
 use oberon_protocol::frame::{split_frame, Frame, FrameError};
 use tokio::io::{AsyncRead, AsyncReadExt};
+use tokio::time::Sleep;
 
 /// Bytes the buffer keeps free before a read; reads are at least this big.
 const READ_CHUNK: usize = 64 * 1024;
@@ -58,6 +60,10 @@ pub struct FrameReader<R> {
     last_read: Instant,
     /// The last read took all the room it was given: more may be waiting.
     filled: bool,
+    /// One timer for every wait, armed at or before the wait's end and
+    /// re-armed only when it fires early: no timer is set and dropped
+    /// per read on the message path.
+    timer: Option<Pin<Box<Sleep>>>,
 }
 
 impl<R: AsyncRead + Unpin> FrameReader<R> {
@@ -78,6 +84,7 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
             begun,
             last_read: now,
             filled: false,
+            timer: None,
         }
     }
 
@@ -162,7 +169,27 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
         // TLS reports a close without close_notify as UnexpectedEof: still a
         // close (frames delimit themselves, so a cut one is seen below).
         let room = self.buf.capacity() - self.buf.len();
-        let read = match tokio::time::timeout(wait, self.stream.read_buf(&mut self.buf)).await {
+        let end = tokio::time::Instant::now() + wait;
+        let timer = self
+            .timer
+            .get_or_insert_with(|| Box::pin(tokio::time::sleep_until(end)));
+        if timer.deadline() > end {
+            timer.as_mut().reset(end);
+        }
+        let read = loop {
+            tokio::select! {
+                biased;
+                read = self.stream.read_buf(&mut self.buf) => break Ok(read),
+                () = timer.as_mut() => {
+                    if tokio::time::Instant::now() >= end {
+                        break Err(());
+                    }
+                    // Armed for an earlier wait that ended in a read.
+                    timer.as_mut().reset(end);
+                }
+            }
+        };
+        let read = match read {
             Ok(Err(e)) if e.kind() == io::ErrorKind::UnexpectedEof => Ok(Ok(0)),
             other => other,
         };
@@ -264,6 +291,33 @@ mod tests {
             "{end:?}"
         );
         drip.abort();
+    }
+
+    #[tokio::test]
+    async fn the_one_timer_serves_each_wait_in_full_after_a_shorter_one() {
+        use tokio::io::AsyncWriteExt;
+        let (mut tx, rx) = tokio::io::duplex(64);
+        let mut reader = FrameReader::new(rx, 1024);
+        // A wait that a read ends early leaves the timer armed for it.
+        tx.write_all(&[0]).await.expect("write");
+        reader
+            .fill(Duration::from_millis(50))
+            .await
+            .expect("a byte");
+        // The next, longer wait must not end when the old one would have.
+        let t0 = Instant::now();
+        let end = reader.fill(Duration::from_millis(300)).await;
+        let waited = t0.elapsed();
+        assert!(matches!(end, Err(ReadError::Idle(_))), "{end:?}");
+        assert!(waited >= Duration::from_millis(300), "{waited:?}");
+        // And a shorter wait after a longer one ends on time.
+        tx.write_all(&[1]).await.expect("write");
+        reader.fill(Duration::from_secs(5)).await.expect("a byte");
+        let t0 = Instant::now();
+        let end = reader.fill(Duration::from_millis(100)).await;
+        assert!(matches!(end, Err(ReadError::Idle(_))), "{end:?}");
+        assert!(t0.elapsed() < Duration::from_secs(2), "{:?}", t0.elapsed());
+        drop(tx);
     }
 
     #[tokio::test]
