@@ -29,9 +29,12 @@ use tokio::sync::watch;
 const PUBLISHER: &str = "bulkpub";
 const NAME: &str = "BULK_DATA";
 /// Enough bytes per second that the socket buffers cannot hide the stall:
-/// the hub's queue must hold frames when it closes the link.
+/// the hub's queue must hold frames when it closes the link. 12.8 MB/s:
+/// at half this rate the socket buffers (the logger's receive buffer may
+/// grow to 32 MiB on this kernel) held the 2 s before the close in 2 of 15
+/// runs, so the hub had nothing queued to count as lost.
 const PAYLOAD: usize = 64 * 1024;
-const PERIOD: Duration = Duration::from_millis(10);
+const PERIOD: Duration = Duration::from_millis(5);
 /// Longer than the hub's 2 s ping timeout, shorter than the logger's 30 s.
 const STALL: Duration = Duration::from_secs(5);
 
