@@ -16,9 +16,17 @@ use zenoh::key_expr::KeyExpr;
 /// Frames queued at most before the callback waits.
 pub(crate) const QUEUED: usize = 4096;
 
+/// Bytes queued at most before the callback waits (one frame is always
+/// taken, however large: the frame limit bounds it). Frames here are not
+/// yet in any receiver's queue, so the hub's memory budget does not see
+/// them: this bound does.
+pub(crate) const QUEUED_BYTES: usize = 64 << 20;
+
 #[derive(Default)]
 struct State {
     frames: Vec<Frame>,
+    /// Wire bytes of `frames`.
+    bytes: usize,
     /// Keys seen for the first time, for the task to declare (declaring
     /// takes zenoh's routing tables, which the rx thread may be reading).
     new_keys: Vec<KeyExpr<'static>>,
@@ -49,13 +57,14 @@ impl Handoff {
     /// Queues a frame (and a key to declare), waiting while the queue is full.
     pub(crate) fn push(&self, frame: Option<Frame>, new_key: Option<KeyExpr<'static>>) {
         let mut state = self.lock();
-        while state.frames.len() >= QUEUED && !state.closed {
+        while (state.frames.len() >= QUEUED || state.bytes >= QUEUED_BYTES) && !state.closed {
             state = self.room.wait(state).unwrap_or_else(|e| e.into_inner());
         }
         if state.closed {
             return;
         }
         let was_empty = state.frames.is_empty() && state.new_keys.is_empty();
+        state.bytes += frame.as_ref().map_or(0, Frame::wire_len);
         state.frames.extend(frame);
         state.new_keys.extend(new_key);
         drop(state);
@@ -71,6 +80,7 @@ impl Handoff {
             {
                 let mut state = self.lock();
                 if !state.frames.is_empty() || !state.new_keys.is_empty() {
+                    state.bytes = 0;
                     let taken = Taken {
                         frames: std::mem::replace(&mut state.frames, Vec::with_capacity(256)),
                         new_keys: std::mem::take(&mut state.new_keys),
@@ -130,6 +140,33 @@ mod tests {
         pusher.join().expect("pusher");
         let order: Vec<Frame> = (0..total).map(frame).collect();
         assert_eq!(seen, order, "every frame once, in order");
+    }
+
+    /// A frame of `len` wire bytes.
+    fn big(len: usize) -> Frame {
+        let mut bytes = Vec::with_capacity(len);
+        bytes.extend_from_slice(&((len - 4) as u32).to_le_bytes());
+        bytes.extend_from_slice(&0u16.to_le_bytes());
+        bytes.resize(len, 0);
+        Frame::from_wire(bytes.into(), usize::MAX).expect("a valid frame")
+    }
+
+    #[tokio::test]
+    async fn queued_bytes_hold_the_callback_back_too() {
+        let handoff = Arc::new(Handoff::default());
+        let size = 8 << 20;
+        for _ in 0..QUEUED_BYTES / size {
+            handoff.push(Some(big(size)), None);
+        }
+        let pusher = {
+            let handoff = handoff.clone();
+            std::thread::spawn(move || handoff.push(Some(big(size)), None))
+        };
+        tokio::time::sleep(Duration::from_millis(50)).await;
+        assert!(!pusher.is_finished(), "64 MiB queued hold the callback");
+        assert_eq!(handoff.take().await.frames.len(), QUEUED_BYTES / size);
+        pusher.join().expect("released by the take");
+        assert_eq!(handoff.take().await.frames.len(), 1);
     }
 
     #[tokio::test]
