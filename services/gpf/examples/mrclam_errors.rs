@@ -16,7 +16,7 @@ use oberon_gpf::absolute::AbsoluteLandmark;
 use oberon_gpf::baseline::run_and_score;
 use oberon_gpf::defaults::config_for;
 use oberon_gpf::metrics::{fit_rigid, matched, rmse};
-use oberon_gpf::mrclam::{self, ImportOptions};
+use oberon_gpf::mrclam;
 use oberon_gpf::observation::LandmarkId;
 use oberon_gpf::offline::{run_offline, Event};
 
@@ -66,14 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None => (1..=5).collect(),
     };
     for r in robots {
-        let ds = mrclam::load(Path::new(dir), &format!("Robot{r}"))?;
-        let opt = ImportOptions {
-            heading_sigma: deg.to_radians(),
-            sigma_range: 0.15,
-            sigma_bearing: 0.05,
-            ..ImportOptions::default()
-        };
-        let ev: Vec<Event> = mrclam::to_events(&ds, &opt)?;
+        let ev: Vec<Event> = mrclam::dev_set_events(Path::new(dir), r, deg)?;
         let truth: Truth = ev
             .iter()
             .filter_map(|e| match *e {

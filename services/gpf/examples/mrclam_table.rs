@@ -11,7 +11,7 @@ use std::path::Path;
 
 use oberon_gpf::baseline::run_and_score;
 use oberon_gpf::defaults::config_for;
-use oberon_gpf::mrclam::{self, ImportOptions};
+use oberon_gpf::mrclam;
 use oberon_gpf::offline::{run_offline, Event, OfflineConfig};
 use serde_json::Value;
 
@@ -43,14 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("|---|---|---|---|---|---|---|---|---|");
     let mut cols: [Vec<f64>; 7] = Default::default();
     for r in 1..=5 {
-        let ds = mrclam::load(Path::new(dir), &format!("Robot{r}"))?;
-        let opt = ImportOptions {
-            heading_sigma: deg.to_radians(),
-            sigma_range: 0.15,
-            sigma_bearing: 0.05,
-            ..ImportOptions::default()
-        };
-        let ev: Vec<Event> = mrclam::to_events(&ds, &opt)?;
+        let ev: Vec<Event> = mrclam::dev_set_events(Path::new(dir), r, deg)?;
         let mut cfg = serde_json::to_value(config_for(&ev))?;
         if !patch.is_null() {
             merge(&mut cfg, &patch);

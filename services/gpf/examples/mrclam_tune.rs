@@ -14,7 +14,7 @@ use std::path::Path;
 
 use oberon_gpf::defaults::config_for;
 use oberon_gpf::motion::OdometryNoise;
-use oberon_gpf::mrclam::{self, ImportOptions};
+use oberon_gpf::mrclam;
 use oberon_gpf::offline::OfflineConfig;
 use oberon_gpf::offline::{run_offline, Event};
 use oberon_gpf::sensor_noise::AdaptiveBearing;
@@ -121,16 +121,7 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1.0);
     let runs: Vec<Vec<Event>> = (1..=5)
-        .map(|r| {
-            let ds = mrclam::load(Path::new(&dir), &format!("Robot{r}")).expect("load");
-            let opt = ImportOptions {
-                heading_sigma: hs.to_radians(),
-                sigma_range: 0.15,
-                sigma_bearing: 0.05,
-                ..Default::default()
-            };
-            mrclam::to_events(&ds, &opt).expect("events")
-        })
+        .map(|r| mrclam::dev_set_events(Path::new(&dir), r, hs).expect("dataset"))
         .collect();
     let mut grid = Vec::new();
     let bearings = [None, Some((0.04, 0.02)), Some((0.04, 0.05))];

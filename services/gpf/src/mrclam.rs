@@ -332,6 +332,20 @@ impl NormalNoise {
     }
 }
 
+/// One robot of the dev set as issue 15 prescribes its input: `Robot{robot}` of `dir`,
+/// heading = ground truth + N(0, `heading_deg` degrees), range and bearing sigmas
+/// 0.15 m / 0.05 rad, the import's other defaults.
+pub fn dev_set_events(dir: &Path, robot: usize, heading_deg: f64) -> Result<Vec<Event>, GpfError> {
+    let ds = load(dir, &format!("Robot{robot}"))?;
+    let opt = ImportOptions {
+        heading_sigma: heading_deg.to_radians(),
+        sigma_range: 0.15,
+        sigma_bearing: 0.05,
+        ..ImportOptions::default()
+    };
+    to_events(&ds, &opt)
+}
+
 /// Converts the dataset to the offline event stream, times relative to the first
 /// ground-truth pose. Heading events (ground truth + noise, see the module docs) are
 /// emitted at every odometry and measurement time; measurements carry their subject as

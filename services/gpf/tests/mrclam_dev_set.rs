@@ -18,7 +18,7 @@ use std::path::Path;
 
 use oberon_gpf::baseline::run_and_score;
 use oberon_gpf::defaults::config_for;
-use oberon_gpf::mrclam::{self, ImportOptions};
+use oberon_gpf::mrclam;
 use oberon_gpf::offline::{run_offline, Event};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/mrclam6");
@@ -35,14 +35,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn events(robot: usize, heading_deg: f64) -> Vec<Event> {
-    let ds = mrclam::load(Path::new(DATA), &format!("Robot{robot}")).expect("dataset");
-    let opt = ImportOptions {
-        heading_sigma: heading_deg.to_radians(),
-        sigma_range: 0.15,
-        sigma_bearing: 0.05,
-        ..ImportOptions::default()
-    };
-    mrclam::to_events(&ds, &opt).expect("events")
+    mrclam::dev_set_events(Path::new(DATA), robot, heading_deg).expect("dataset")
 }
 
 fn run(robot: usize, heading_deg: f64) -> Run {

@@ -17,8 +17,7 @@ use bytes::BytesMut;
 use oberon_protocol::frame::encode_message_raw;
 use oberon_protocol::HeaderRef;
 
-use super::hub_roles::{iterations_for, ready, report, RAW};
-use super::stats::one_way_us;
+use super::hub_roles::{iterations_for, ready, report_latency, RAW};
 use super::RoleArgs;
 
 /// The relay's C source, written out and compiled at bench time.
@@ -116,10 +115,7 @@ pub fn ping(args: RoleArgs) -> anyhow::Result<()> {
                 rtts.push(t0.elapsed().as_nanos() as u64);
             }
         }
-        let (p50, p99) = one_way_us(&mut rtts);
-        report(
-            &serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}),
-        )?;
+        report_latency(size, &mut rtts)?;
     }
     Ok(())
 }

@@ -18,6 +18,14 @@ pub(crate) fn ready() {
     let _ = std::io::stdout().flush();
 }
 
+/// Reports a ping role's one-way latency at `size` from its round trips.
+pub(crate) fn report_latency(size: usize, rtts_ns: &mut [u64]) -> anyhow::Result<()> {
+    let (p50, p99) = one_way_us(rtts_ns);
+    report(
+        &serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts_ns.len()}),
+    )
+}
+
 pub(crate) fn report<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
     println!("{}", serde_json::to_string(value)?);
     std::io::stdout().flush()?;
@@ -97,10 +105,7 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
                 rtts.push(t0.elapsed().as_nanos() as u64);
             }
         }
-        let (p50, p99) = one_way_us(&mut rtts);
-        report(
-            &serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}),
-        )?;
+        report_latency(size, &mut rtts)?;
     }
     comms
         .publish_raw("BENCH_STOP", Some("bench-echo"), RAW, &[])

@@ -9,8 +9,8 @@ use anyhow::Context;
 use oberon_protocol::now_ns;
 use zenoh::qos::CongestionControl;
 
-use super::hub_roles::{iterations_for, ready, report};
-use super::stats::{one_way_us, SinkReport, SINK_BATCH};
+use super::hub_roles::{iterations_for, ready, report, report_latency};
+use super::stats::{SinkReport, SINK_BATCH};
 use super::RoleArgs;
 
 fn zerr(e: zenoh::Error) -> anyhow::Error {
@@ -99,10 +99,7 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
                 rtts.push(t0.elapsed().as_nanos() as u64);
             }
         }
-        let (p50, p99) = one_way_us(&mut rtts);
-        report(
-            &serde_json::json!({"size": size, "p50_us": p50, "p99_us": p99, "samples": rtts.len()}),
-        )?;
+        report_latency(size, &mut rtts)?;
     }
     ping.put(Vec::<u8>::new()).await.map_err(zerr)?;
     tokio::time::sleep(Duration::from_millis(100)).await;
