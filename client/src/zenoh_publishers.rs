@@ -23,6 +23,10 @@ pub struct ZenohPublishers {
     /// no allocation (a `format!` per frame was 11 % of the bridge's
     /// sending thread).
     key: String,
+    /// The key put last and its publisher: a run of frames on one key is
+    /// found with a compare instead of a hash (SipHash of the key was 4 %
+    /// of the bridge's sending thread under callgrind).
+    last: Option<(String, usize)>,
 }
 
 /// A frame that could not be put, naming its key.
@@ -51,9 +55,26 @@ impl ZenohPublishers {
                 .map_err(|e| PutError::Header(e.to_string()))?;
             keys::write_message_key(&mut self.key, domain, h.name, h.source, h.dest);
         }
+        let at = match &self.last {
+            Some((key, at)) if *key == self.key => *at,
+            _ => self.find(session).await?,
+        };
+        let publisher = &self.publishers[at];
+        publisher
+            .put(ZBytes::from(frame.into_bytes()))
+            .await
+            .map_err(|e| PutError::Put {
+                key: publisher.key_expr().to_string(),
+                reason: e.to_string(),
+            })
+    }
+
+    /// The publisher of `self.key`, declared if new; it becomes the last.
+    async fn find(&mut self, session: &zenoh::Session) -> Result<usize, PutError> {
         if self.by_key.len() >= KEPT && !self.by_key.contains_key(&self.key) {
             self.by_key.clear();
             self.publishers.clear();
+            self.last = None;
         }
         let at = match self.by_key.get(&self.key) {
             Some(&at) => at,
@@ -72,13 +93,13 @@ impl ZenohPublishers {
                 self.publishers.len() - 1
             }
         };
-        let publisher = &self.publishers[at];
-        publisher
-            .put(ZBytes::from(frame.into_bytes()))
-            .await
-            .map_err(|e| PutError::Put {
-                key: publisher.key_expr().to_string(),
-                reason: e.to_string(),
-            })
+        match &mut self.last {
+            Some((key, last)) => {
+                key.clone_from(&self.key);
+                *last = at;
+            }
+            None => self.last = Some((self.key.clone(), at)),
+        }
+        Ok(at)
     }
 }

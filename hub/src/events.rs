@@ -7,7 +7,6 @@ use std::sync::atomic::AtomicU64;
 use std::sync::Arc;
 
 use oberon_protocol::control::{Hello, RefuseReason};
-use oberon_protocol::frame::Frame;
 use tokio::sync::{mpsc, oneshot};
 
 use crate::queue::LinkQueue;
@@ -24,10 +23,6 @@ pub(crate) enum Event {
         /// when the client asks (`Control::PingTimeout`).
         ping_timeout: Arc<AtomicU64>,
         reply: oneshot::Sender<Result<LinkId, (RefuseReason, String)>>,
-    },
-    Frames {
-        link: LinkId,
-        frames: Vec<Frame>,
     },
     Leave {
         link: LinkId,

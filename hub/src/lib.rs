@@ -203,6 +203,7 @@ impl Hub {
         let (events_tx, events_rx) = mpsc::channel(1024);
         let budget = Arc::new(Budget::new(self.config.queue_budget));
         let mut bridge_end = None;
+        let mut bridge_start = None;
         if let (Some(session), Some(zconfig)) = (self.zenoh, self.config.zenoh.clone()) {
             let queue = Arc::new(LinkQueue::with_budget(
                 1 << 20,
@@ -215,19 +216,31 @@ impl Hub {
                 queue: queue.clone(),
                 commands: commands_tx,
             });
-            let events = events_tx.clone();
-            let max_frame = self.config.max_frame;
-            tokio::spawn(async move {
-                let reason =
-                    bridge::run(session, zconfig, max_frame, queue, events, commands_rx).await;
-                tracing::error!("{reason}");
-            });
+            bridge_start = Some((session, zconfig, queue, commands_rx));
         }
         let router = Arc::new(std::sync::Mutex::new(router::Router::new(
             self.local_addr.to_string(),
             bridge_end,
             self.config.clone(),
         )));
+        if let Some((session, zconfig, queue, commands_rx)) = bridge_start {
+            // The bridge routes zenoh's frames itself, under the router's lock.
+            let (events, router) = (events_tx.clone(), router.clone());
+            let max_frame = self.config.max_frame;
+            tokio::spawn(async move {
+                let reason = bridge::run(
+                    session,
+                    zconfig,
+                    max_frame,
+                    queue,
+                    router,
+                    events,
+                    commands_rx,
+                )
+                .await;
+                tracing::error!("{reason}");
+            });
+        }
         let gates = Arc::new(gates::Gates::default());
         // The router is a task of its own, not part of this future: on a
         // current-thread runtime a reader waking a spawned task goes to

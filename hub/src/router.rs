@@ -261,7 +261,7 @@ impl Router {
 
     #[cfg(any(test, feature = "bench-harness"))]
     pub(crate) fn frames_for_harness(&mut self, link: LinkId, frames: Vec<Frame>) {
-        self.handle(Event::Frames { link, frames });
+        self.frames(link, frames.into_iter());
     }
 
     pub(crate) fn handle(&mut self, event: Event) {
@@ -274,13 +274,6 @@ impl Router {
                 reply,
             } => {
                 let _ = reply.send(self.join(hello, address, queue, ping_timeout));
-            }
-            Event::Frames { link, frames } => {
-                for frame in frames {
-                    if !self.frame(link, frame) {
-                        break;
-                    }
-                }
             }
             Event::Leave {
                 link,

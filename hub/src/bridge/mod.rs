@@ -5,8 +5,9 @@
 //! broadcast that a local process sent and every point-to-point frame for
 //! a process that lives only on the zenoh side; the bridge puts them under
 //! the keys of `oberon_protocol::zenoh_keys` with the frame bytes as payload. What it receives
-//! from zenoh (remote origin only) it gives the router as frames from the
-//! bridge link, which the router never hands back: no echo, no loops.
+//! from zenoh (remote origin only) it routes as frames from the bridge
+//! link, on zenoh's thread (`delivery`); the router never hands those back
+//! to zenoh: no echo, no loops.
 //! Liveliness tokens announce each local process; the bridge reports
 //! remote tokens as joins and leaves.
 
@@ -20,13 +21,15 @@ use oberon_client::{describe_security, zenoh_config, ZenohNet, ZenohPublishers};
 pub use oberon_client::{ZenohAuth, ZenohTls};
 use oberon_protocol::frame::Frame;
 use tokio::sync::mpsc;
+use zenoh::key_expr::KeyExpr;
 use zenoh::sample::{Locality, SampleKind};
 
-use crate::events::{BridgeCommand, Event, BRIDGE_LINK};
+use crate::events::{BridgeCommand, Event};
 use crate::queue::{Batch, LinkQueue};
-use handoff::Handoff;
+use crate::router::Shared;
+use delivery::Delivery;
 
-mod handoff;
+mod delivery;
 pub mod runtime;
 
 /// How the hub joins zenoh.
@@ -105,13 +108,14 @@ pub(crate) async fn run(
     config: BridgeConfig,
     max_frame: usize,
     queue: Arc<LinkQueue>,
+    router: Shared,
     events: mpsc::Sender<Event>,
     commands: mpsc::UnboundedReceiver<BridgeCommand>,
 ) -> String {
     let domain = config.domain.clone();
     let reason = tokio::select! {
         r = outbound(&session, &domain, &queue) => r,
-        r = inbound(&session, &domain, max_frame, &events) => r,
+        r = inbound(&session, &domain, max_frame, &router) => r,
         r = liveliness(&session, &domain, &events, commands) => r,
         r = watch_peers(&session, &config) => r,
     };
@@ -183,42 +187,58 @@ async fn outbound(session: &zenoh::Session, domain: &str, queue: &LinkQueue) -> 
     }
 }
 
-/// Frames from other zenoh participants, handed to the router in batches.
-/// The subscriber's callback checks each sample on zenoh's rx thread and
-/// queues it in a `Handoff`; this task takes the lot in one swap.
+/// Frames from other zenoh participants, routed on zenoh's rx thread by
+/// the subscriber's callback (`delivery`). Keys seen for the first time go
+/// to this task, which declares them: declaring takes zenoh's routing
+/// tables, which the rx thread may be reading.
 async fn inbound(
     session: &zenoh::Session,
     domain: &str,
     max_frame: usize,
-    events: &mpsc::Sender<Event>,
+    router: &Shared,
 ) -> String {
-    let handoff = Arc::new(Handoff::default());
+    let delivery = Delivery::new(router.clone());
+    // The flusher lives on zenoh's runtime: end it with this task.
+    struct CloseOnDrop(Arc<Delivery>);
+    impl Drop for CloseOnDrop {
+        fn drop(&mut self) {
+            self.0.close();
+        }
+    }
+    let _close = CloseOnDrop(delivery.clone());
+    let (keys_tx, mut keys_rx) = mpsc::channel::<KeyExpr<'static>>(KEYS_QUEUED);
+    // Every key here starts with this (the subscription's prefix): looking
+    // only past it is cheaper than a search, and a message named `alive`
+    // is not mistaken for a token.
+    let alive = format!(
+        "{}alive/",
+        keys::all_messages(domain).trim_end_matches("**")
+    );
     let subscriber = match session
         .declare_subscriber(keys::all_messages(domain))
         .allowed_origin(Locality::Remote)
         .callback_mut({
-            let handoff = handoff.clone();
+            let mut deliverer = delivery.deliverer();
             let mut seen = SeenKeys::default();
             move |sample| {
                 let key = sample.key_expr();
-                if key.as_str().contains("/alive/") {
+                if key.as_str().starts_with(&alive) {
                     return;
                 }
-                let new_key = seen.first_time(key).then(|| key.clone().into_owned());
+                // A full queue only costs that key its route cache: it is
+                // offered again when next seen.
+                if seen.first_time(key) && keys_tx.try_send(key.clone().into_owned()).is_err() {
+                    seen.forget();
+                }
                 let bytes = bytes::Bytes::from(sample.payload().to_bytes().into_owned());
-                let frame = match Frame::from_wire(bytes, max_frame) {
-                    Ok(frame) if !frame.is_control() => Some(frame),
+                match Frame::from_wire(bytes, max_frame) {
+                    Ok(frame) if !frame.is_control() => deliverer.route(frame),
                     Ok(_) => {
                         tracing::warn!(key = %key, "zenoh bridge: control frame on a message key, skipped");
-                        None
                     }
                     Err(e) => {
                         tracing::warn!(key = %key, "zenoh bridge: bad frame skipped: {e}");
-                        None
                     }
-                };
-                if frame.is_some() || new_key.is_some() {
-                    handoff.push(frame, new_key);
                 }
             }
         })
@@ -227,34 +247,17 @@ async fn inbound(
         Ok(s) => s,
         Err(e) => return zerr("cannot subscribe", e),
     };
-    // The callback may be waiting on a full queue: let it go when this ends.
-    struct CloseOnDrop(Arc<Handoff>);
-    impl Drop for CloseOnDrop {
-        fn drop(&mut self) {
-            self.0.close();
-        }
-    }
-    let _close = CloseOnDrop(handoff.clone());
     let mut declared = oberon_client::DeclaredKeys::default();
-    loop {
-        let taken = handoff.take().await;
-        for key in &taken.new_keys {
-            declared.declare(session, key).await;
-        }
-        if !taken.frames.is_empty()
-            && events
-                .send(Event::Frames {
-                    link: BRIDGE_LINK,
-                    frames: taken.frames,
-                })
-                .await
-                .is_err()
-        {
-            drop(subscriber);
-            return SHUTTING_DOWN.into();
-        }
+    while let Some(key) = keys_rx.recv().await {
+        declared.declare(session, &key).await;
     }
+    // Unreachable while the subscriber (holding the sender) lives.
+    drop(subscriber);
+    "zenoh bridge: subscriber closed".into()
 }
+
+/// New keys waiting to be declared, at most.
+const KEYS_QUEUED: usize = 1024;
 
 /// Keys remembered at most (as `DeclaredKeys` keeps them).
 const SEEN_KEPT: usize = 4096;
@@ -268,6 +271,12 @@ struct SeenKeys {
 }
 
 impl SeenKeys {
+    /// Forgets the key seen last, so that it counts as new next time.
+    fn forget(&mut self) {
+        self.by_key.remove(&self.last);
+        self.last.clear();
+    }
+
     fn first_time(&mut self, key: &zenoh::key_expr::KeyExpr<'_>) -> bool {
         let key = key.as_str();
         if self.last == key {
