@@ -23,10 +23,19 @@ pub struct ZenohPublishers {
     /// no allocation (a `format!` per frame was 11 % of the bridge's
     /// sending thread).
     key: String,
-    /// The key put last and its publisher: a run of frames on one key is
-    /// found with a compare instead of a hash (SipHash of the key was 4 %
-    /// of the bridge's sending thread under callgrind).
-    last: Option<(String, usize)>,
+    /// The last frame's domain and route bytes (`Frame::route_bytes`) and
+    /// its publisher: a run of frames on one key is put with one compare,
+    /// no header decode, key build or hash (under callgrind the decode was
+    /// ~500 and SipHash ~200 of the sending hub's ~5,900 instructions per
+    /// frame).
+    last: Option<Last>,
+}
+
+#[derive(Debug)]
+struct Last {
+    domain: String,
+    route: Vec<u8>,
+    at: usize,
 }
 
 /// A frame that could not be put, naming its key.
@@ -49,15 +58,17 @@ impl ZenohPublishers {
         domain: &str,
         frame: Frame,
     ) -> Result<(), PutError> {
-        {
-            let h = frame
-                .header()
-                .map_err(|e| PutError::Header(e.to_string()))?;
-            keys::write_message_key(&mut self.key, domain, h.name, h.source, h.dest);
-        }
-        let at = match &self.last {
-            Some((key, at)) if *key == self.key => *at,
-            _ => self.find(session).await?,
+        let at = match (&self.last, frame.route_bytes()) {
+            (Some(last), Some(route)) if last.route == route && last.domain == domain => last.at,
+            _ => {
+                let h = frame
+                    .header()
+                    .map_err(|e| PutError::Header(e.to_string()))?;
+                keys::write_message_key(&mut self.key, domain, h.name, h.source, h.dest);
+                let at = self.find(session).await?;
+                self.remember(domain, &frame, at);
+                at
+            }
         };
         let publisher = &self.publishers[at];
         publisher
@@ -69,7 +80,7 @@ impl ZenohPublishers {
             })
     }
 
-    /// The publisher of `self.key`, declared if new; it becomes the last.
+    /// The publisher of `self.key`, declared if new.
     async fn find(&mut self, session: &zenoh::Session) -> Result<usize, PutError> {
         if self.by_key.len() >= KEPT && !self.by_key.contains_key(&self.key) {
             self.by_key.clear();
@@ -93,13 +104,24 @@ impl ZenohPublishers {
                 self.publishers.len() - 1
             }
         };
-        match &mut self.last {
-            Some((key, last)) => {
-                key.clone_from(&self.key);
-                *last = at;
-            }
-            None => self.last = Some((self.key.clone(), at)),
-        }
         Ok(at)
+    }
+
+    /// Makes `frame`'s route the last one, reusing the buffers.
+    fn remember(&mut self, domain: &str, frame: &Frame, at: usize) {
+        let Some(route) = frame.route_bytes() else {
+            self.last = None;
+            return;
+        };
+        let last = self.last.get_or_insert_with(|| Last {
+            domain: String::new(),
+            route: Vec::new(),
+            at,
+        });
+        last.domain.clear();
+        last.domain.push_str(domain);
+        last.route.clear();
+        last.route.extend_from_slice(route);
+        last.at = at;
     }
 }

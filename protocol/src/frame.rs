@@ -73,6 +73,18 @@ impl Frame {
         self.bytes.slice(PREFIX_LEN + self.header_len()..)
     }
 
+    /// The header's encoded name, source and dest: the header less its
+    /// fixed-width tail (seq u64, stamp u64, schema u32 in protocol 2's
+    /// layout). Frames with equal route bytes have the same name, source
+    /// and dest, so a cache keyed by those checks a frame with one compare
+    /// instead of a decode. `None` for a control frame.
+    pub fn route_bytes(&self) -> Option<&[u8]> {
+        const TAIL: usize = 8 + 8 + 4;
+        let header = self.header_bytes();
+        let len = header.len().checked_sub(TAIL).filter(|&n| n > 0)?;
+        Some(&header[..len])
+    }
+
     /// Decodes the header borrowing from the frame. Fails on a control frame.
     pub fn header(&self) -> Result<HeaderRef<'_>, CodecError> {
         if self.is_control() {
@@ -233,4 +245,55 @@ pub fn split_all(buf: &mut BytesMut, max: usize) -> Result<Vec<Frame>, FrameErro
 pub fn peek_len(buf: &[u8]) -> Option<usize> {
     let mut b = buf;
     (b.len() >= 4).then(|| b.get_u32_le() as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(name: &str, source: &str, dest: Option<&str>, seq: u64, schema: u32) -> Frame {
+        let header = HeaderRef {
+            name,
+            source,
+            dest,
+            seq,
+            stamp: seq * 1000,
+            schema,
+        };
+        message_frame(&header, &[1u8, 2, 3][..]).expect("a frame")
+    }
+
+    #[test]
+    fn route_bytes_ignore_seq_stamp_and_schema_and_tell_routes_apart() {
+        let a = frame("DEPTH", "sonar", None, 1, 7);
+        assert_eq!(
+            a.route_bytes(),
+            frame("DEPTH", "sonar", None, 99, 8).route_bytes()
+        );
+        let others = [
+            frame("DEPTHS", "sonar", None, 1, 7),
+            frame("DEPTH", "sonars", None, 1, 7),
+            frame("DEPTH", "sonar", Some("nav"), 1, 7),
+            frame("DEPTH", "sona", Some("r"), 1, 7),
+        ];
+        for other in &others {
+            assert_ne!(a.route_bytes(), other.route_bytes(), "{:?}", other.header());
+        }
+        assert_ne!(
+            others[2].route_bytes(),
+            frame("DEPTH", "sonar", Some("nab"), 1, 7).route_bytes()
+        );
+        // The header decodes to what the route bytes stand for.
+        let h = a.header().expect("header");
+        assert_eq!((h.name, h.source, h.dest), ("DEPTH", "sonar", None));
+    }
+
+    #[test]
+    fn a_control_frame_has_no_route_bytes() {
+        let mut out = BytesMut::new();
+        encode_control_with(&mut out, &[], &5u32).expect("encoded");
+        let frame = split_all(&mut out, usize::MAX).expect("valid").remove(0);
+        assert!(frame.is_control());
+        assert_eq!(frame.route_bytes(), None);
+    }
 }
