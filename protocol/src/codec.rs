@@ -5,7 +5,9 @@
 //! indices (docs/wire-protocol.md gives every byte). Generated runtimes in
 //! other languages read it as they stand. Protocol 1 used the `standard()`
 //! configuration (varint integers); it is kept only to read old logs
-//! ([`Layout::Varint`]). Swap the encoding here and nowhere else.
+//! ([`Layout::Varint`]). Swap the encoding here and nowhere else; the
+//! message header's layout is also written out by hand in header_codec.rs
+//! (the per-message path), which a test checks against this encoding.
 
 use bytes::{BufMut, BytesMut};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};

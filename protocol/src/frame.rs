@@ -81,7 +81,7 @@ impl Frame {
                 reason: "control frame has no header".into(),
             });
         }
-        codec::borrow_decode_exact(self.header_bytes(), "header")
+        crate::header_codec::decode(self.header_bytes())
     }
 
     /// Wraps bytes that hold exactly one frame (no copy): the lengths are
@@ -165,7 +165,7 @@ pub fn encode_message<T: Serialize + ?Sized>(
 ) -> Result<(), CodecError> {
     let start = out.len();
     out.put_bytes(0, PREFIX_LEN);
-    let header_len = codec::encode_into(header, out, "header")?;
+    let header_len = crate::header_codec::encode(out, header);
     let result = codec::encode_into(payload, out, "payload")
         .and_then(|_| patch_prefix(out, start, header_len));
     if result.is_err() {
@@ -182,7 +182,7 @@ pub fn encode_message_raw(
 ) -> Result<(), CodecError> {
     let start = out.len();
     out.put_bytes(0, PREFIX_LEN);
-    let header_len = codec::encode_into(header, out, "header")?;
+    let header_len = crate::header_codec::encode(out, header);
     out.put_slice(payload);
     let result = patch_prefix(out, start, header_len);
     if result.is_err() {

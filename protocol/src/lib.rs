@@ -15,6 +15,7 @@ pub mod frame;
 pub mod glob;
 pub mod handshake;
 pub mod header;
+mod header_codec;
 pub mod names;
 pub mod payloads;
 pub mod topic;
