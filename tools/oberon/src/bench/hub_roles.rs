@@ -4,7 +4,7 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use oberon_client::{Comms, Options, TlsOptions, ZenohOptions};
+use oberon_client::{Comms, Options, RawMessage, RawSubscription, TlsOptions, ZenohOptions};
 use oberon_protocol::now_ns;
 
 use super::stats::{one_way_us, SinkReport, SINK_BATCH};
@@ -86,6 +86,7 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
         anyhow::ensure!(Instant::now() < deadline, "bench-echo never answered");
     }
     while let Ok(Some(_)) = tokio::time::timeout(Duration::from_millis(50), pongs.recv()).await {}
+    let mut limit = PongLimit::new(Duration::from_secs(5));
     for &size in &args.sizes {
         let payload = vec![0x5au8; size];
         let iterations = iterations_for(size, args.iterations);
@@ -95,10 +96,7 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
             comms
                 .publish_raw("BENCH_PING", Some("bench-echo"), RAW, &payload)
                 .await?;
-            let reply = tokio::time::timeout(Duration::from_secs(5), pongs.recv())
-                .await
-                .context("no pong within 5 s")?
-                .context("hub closed")??;
+            let reply = limit.recv(&mut pongs, t0).await?;
             anyhow::ensure!(reply.payload().len() == size, "pong of wrong size");
             // The first tenth warms caches and the TCP windows.
             if i >= iterations / 10 {
@@ -112,6 +110,41 @@ pub async fn ping(args: RoleArgs) -> anyhow::Result<()> {
         .await?;
     comms.close().await;
     Ok(())
+}
+
+/// A pong must come within `limit` of its ping. One timer serves the whole
+/// run, re-armed only when it fires, instead of a timeout set and dropped
+/// per round trip: that would be the harness's cost, not the bus's.
+struct PongLimit {
+    limit: Duration,
+    timer: std::pin::Pin<Box<tokio::time::Sleep>>,
+}
+
+impl PongLimit {
+    fn new(limit: Duration) -> PongLimit {
+        PongLimit {
+            limit,
+            timer: Box::pin(tokio::time::sleep(limit)),
+        }
+    }
+
+    async fn recv(
+        &mut self,
+        pongs: &mut RawSubscription,
+        sent: Instant,
+    ) -> anyhow::Result<RawMessage> {
+        loop {
+            tokio::select! {
+                biased;
+                reply = pongs.recv() => return Ok(reply.context("hub closed")??),
+                () = self.timer.as_mut() => {
+                    let due = sent + self.limit;
+                    anyhow::ensure!(Instant::now() < due, "no pong within {} s", self.limit.as_secs());
+                    self.timer.as_mut().reset(due.into());
+                }
+            }
+        }
+    }
 }
 
 /// Fewer round trips for big messages keep the run short.
