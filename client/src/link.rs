@@ -8,6 +8,7 @@ use std::time::Duration;
 use bytes::BytesMut;
 use tokio::io::AsyncWriteExt;
 use tokio::net::TcpStream;
+use tokio::sync::oneshot;
 
 use crate::error::ConnectError;
 use crate::reader::{FrameReader, ReadError};
@@ -131,22 +132,54 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
 }
 
 /// Runs reader and writer until either ends; returns why the link broke.
+/// The writer is a task of its own, so that a wake-up of the reader (one
+/// per message received) polls the reader alone, not the writer and the
+/// shutdown signal besides.
 pub(crate) async fn run(inner: Arc<Inner>, stream: HubStream) -> String {
     let (stream, read_ahead) = stream.into_parts();
-    let (read_half, mut write_half) = stream.into_split();
+    let (read_half, write_half) = stream.into_split();
     let reader = FrameReader::with_buffer(read_half, read_ahead, inner.opts.max_frame);
     inner.outbox.attach(write_half.direct());
-    let reason = tokio::select! {
-        reason = read_loop(&inner, reader) => reason,
-        reason = write_loop(&inner, &mut write_half) => reason,
-        _ = inner.shutdown_signal() => "closed by this process".into(),
+    // Dropping `stop` (this future dropped) ends the writer too.
+    let (stop, stopped) = oneshot::channel::<()>();
+    let mut writer = tokio::spawn(write_task(inner.clone(), write_half, stopped));
+    let read_reason = tokio::select! {
+        reason = read_loop(&inner, reader) => Some(reason),
+        _ = &mut writer => None,
+    };
+    let _ = stop.send(());
+    let written = match writer.await {
+        Ok(written) => Some(written),
+        // Not cancelled while this future runs: only a panic ends it so.
+        Err(e) => {
+            tracing::error!(process = %inner.opts.name, "the link's writer task failed: {e}");
+            None
+        }
     };
     inner.outbox.detach();
+    let Some((write_reason, mut write_half)) = written else {
+        return read_reason.unwrap_or_else(|| "the link's writer task failed".into());
+    };
     if inner.is_shut_down() {
         // TLS: a close_notify tells the hub this was a clean close.
         let _ = tokio::time::timeout(Duration::from_millis(200), write_half.shutdown()).await;
     }
-    reason
+    read_reason.unwrap_or(write_reason)
+}
+
+/// Writes until the outbox closes, a write fails, this process shuts down
+/// or the reader ends (`stop`); returns why, and the half for a shutdown.
+async fn write_task(
+    inner: Arc<Inner>,
+    mut half: WriteSide,
+    stop: oneshot::Receiver<()>,
+) -> (String, WriteSide) {
+    let reason = tokio::select! {
+        reason = write_loop(&inner, &mut half) => reason,
+        _ = inner.shutdown_signal() => "closed by this process".into(),
+        _ = stop => "the reader ended".into(),
+    };
+    (reason, half)
 }
 
 async fn write_loop(inner: &Inner, half: &mut WriteSide) -> String {

@@ -147,6 +147,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         Ok(()) => write_half.write_all(&out).await.map_err(|e| e.to_string()),
         Err(e) => Err(e.to_string()),
     };
+    let mut writer = None;
     let (reason, incident) = match written {
         Err(e) => (format!("cannot send welcome: {e}"), false),
         Ok(()) => {
@@ -154,13 +155,26 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
             if let Some(direct) = write_half.direct() {
                 queue.attach(direct);
             }
+            // The writer is a task of its own, so that a wake-up of the
+            // reader (every frame received) polls the reader alone.
+            let writer_queue = queue.clone();
+            writer = Some(tokio::spawn(async move {
+                write_loop(&writer_queue, &mut write_half).await
+            }));
+            let running = writer.as_mut().expect("set above");
             tokio::select! {
                 r = read_loop(link, reader, &ping_timeout, &router) => r,
-                r = write_loop(&queue, &mut write_half) => (r, false),
+                r = running => (r.unwrap_or_else(|e| format!("writer task failed: {e}")), false),
             }
         }
     };
     queue.close(&reason);
+    if let Some(writer) = writer {
+        // A writer blocked on a stalled receiver's socket ends here, as
+        // it did when it was a branch of the select above.
+        writer.abort();
+        let _ = writer.await;
+    }
     let _ = events
         .send(Event::Leave {
             link,
