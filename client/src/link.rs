@@ -143,12 +143,22 @@ pub(crate) async fn run(inner: Arc<Inner>, stream: HubStream) -> String {
     // Dropping `stop` (this future dropped) ends the writer too.
     let (stop, stopped) = oneshot::channel::<()>();
     let mut writer = tokio::spawn(write_task(inner.clone(), write_half, stopped));
+    let mut finished = None;
     let read_reason = tokio::select! {
         reason = read_loop(&inner, reader) => Some(reason),
-        _ = &mut writer => None,
+        written = &mut writer => {
+            finished = Some(written);
+            None
+        }
     };
-    let _ = stop.send(());
-    let written = match writer.await {
+    let written = match finished {
+        Some(written) => written,
+        None => {
+            let _ = stop.send(());
+            writer.await
+        }
+    };
+    let written = match written {
         Ok(written) => Some(written),
         // Not cancelled while this future runs: only a panic ends it so.
         Err(e) => {

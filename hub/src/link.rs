@@ -147,7 +147,7 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
         Ok(()) => write_half.write_all(&out).await.map_err(|e| e.to_string()),
         Err(e) => Err(e.to_string()),
     };
-    let mut writer = None;
+    let (mut writer, mut writer_done) = (None, false);
     let (reason, incident) = match written {
         Err(e) => (format!("cannot send welcome: {e}"), false),
         Ok(()) => {
@@ -164,12 +164,15 @@ pub(crate) async fn serve(stream: TcpStream, context: Context, mut pass: Pass) {
             let running = writer.as_mut().expect("set above");
             tokio::select! {
                 r = read_loop(link, reader, &ping_timeout, &router) => r,
-                r = running => (r.unwrap_or_else(|e| format!("writer task failed: {e}")), false),
+                r = running => {
+                    writer_done = true;
+                    (r.unwrap_or_else(|e| format!("writer task failed: {e}")), false)
+                }
             }
         }
     };
     queue.close(&reason);
-    if let Some(writer) = writer {
+    if let Some(writer) = writer.filter(|_| !writer_done) {
         // A writer blocked on a stalled receiver's socket ends here, as
         // it did when it was a branch of the select above.
         writer.abort();
