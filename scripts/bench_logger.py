@@ -23,9 +23,15 @@ With --base OTHER_BINARY every logger, playback and large-frame run is made
 with the base binary too, interleaved (base, then candidate) in each round,
 so that an A/B on a loaded machine compares runs a few seconds apart.
 
+With --only-play the rounds measure just the hub's 1 -> 1 rate and
+`play --rate 0` (and the --rate 1 timing run unless --timing-count 0), every
+binary playing the same lz4 log of COUNT messages, logged once before the
+first round by the last binary (or --play-log LOG, kept).
+
 Usage: scripts/bench_logger.py [--count N] [--size B] [--rounds R]
        [--compressions lz4,none,zstd] [--oberon target/release/oberon]
        [--base /tmp/oberon-base] [--big-count 20000] [--big-size 100000]
+       [--only-play [--play-log LOG]] [--timing-count 1000]
 Prints one JSON object per measurement, then the medians and ratios.
 """
 
@@ -265,6 +271,9 @@ def main():
     p.add_argument("--oberon", default="target/release/oberon")
     p.add_argument("--base", help="a base binary, run interleaved with --oberon")
     p.add_argument("--no-play", action="store_true")
+    p.add_argument("--only-play", action="store_true",
+                   help="only the hub's rate, play --rate 0 of one shared log and the timing run")
+    p.add_argument("--play-log", help="with --only-play: the log to play (else one is made)")
     p.add_argument("--big-count", type=int, default=20_000,
                    help="frames of --big-size bytes (0: no large-frame run)")
     p.add_argument("--big-size", type=int, default=100_000)
@@ -280,8 +289,23 @@ def main():
         print(json.dumps(r), flush=True)
         results.append(r)
 
+    shared_log, shared_dir = args.play_log, None
+    if args.only_play and not shared_log:
+        r, shared_dir = logger_run(args, bins[-1][1], "lz4", True)
+        shared_log = r["log"]
+        print(json.dumps({"what": "log to play", "logged": r["logged"],
+                          "drops": r["drops"], "log": shared_log}), flush=True)
     for round_ in range(args.rounds):
         note(baseline(args), round_, "")
+        if args.only_play:
+            info = log_info(bins[-1][1], shared_log)
+            messages = sum(c["count"] for c in info["channels"] if c["name"] == "BENCH_DATA")
+            for tag, oberon in bins:
+                note(play_run(oberon, shared_log), round_, tag, messages_in_log=messages)
+            if args.timing_count:
+                for tag, oberon in bins:
+                    note(timing_run(args, oberon), round_, tag)
+            continue
         for c in args.compressions.split(","):
             for tag, oberon in bins:
                 keep = c == "lz4" and not args.no_play
@@ -298,6 +322,8 @@ def main():
         if args.timing_count:
             for tag, oberon in bins:
                 note(timing_run(args, oberon), round_, tag)
+    if shared_dir:
+        shutil.rmtree(shared_dir, ignore_errors=True)
     print("medians:", file=sys.stderr)
     base = statistics.median(r["msgs_per_s"] for r in results if r["what"] == "hub 1->1")
     for what in dict.fromkeys(r["what"] for r in results):

@@ -345,16 +345,34 @@ impl Comms {
         self.finish(name, result)
     }
 
-    /// Sends a frame with the header it has (playback: original source,
-    /// seq and payload). Needs a replay connection for foreign sources.
-    pub async fn send_frame(&self, frame: &Frame) -> Result<(), PublishError> {
-        let bytes = frame.as_bytes();
+    /// Sends frames with the headers they have (playback: original source,
+    /// seq and payload), in order and in one go; with `stamp`, each header's
+    /// stamp is set to it. Needs a replay connection for foreign sources.
+    pub async fn send_frames(
+        &self,
+        frames: &[Frame],
+        stamp: Option<u64>,
+    ) -> Result<(), PublishError> {
         let result = self
             .inner()
             .outbox
             .push(|buf, _| {
-                buf.extend_from_slice(bytes);
-                Ok::<(), oberon_protocol::codec::CodecError>(())
+                let start = buf.len();
+                for frame in frames {
+                    let written = match stamp {
+                        Some(stamp) => frame.restamp_into(buf, stamp),
+                        None => {
+                            buf.extend_from_slice(frame.as_bytes());
+                            Ok(())
+                        }
+                    };
+                    if let Err(e) = written {
+                        // None of the batch, rather than part of it.
+                        buf.truncate(start);
+                        return Err(e);
+                    }
+                }
+                Ok(())
             })
             .await;
         self.finish("frame", result).map(|_| ())

@@ -336,6 +336,7 @@ impl<R: Read + Seek> LogReader<R> {
                 header.log_time,
                 header.publish_time,
                 Bytes::copy_from_slice(&data),
+                &mut None,
             ),
             Ok(_) => Err("not a message".to_owned()),
             Err(e) => Err(e.to_string()),
@@ -477,12 +478,16 @@ impl<R: Read + Seek> LogReader<R> {
 
 /// A logged frame checked: it splits as one frame and its header is valid.
 /// `data` is shared with the rest of its chunk, not copied; a frame of a
-/// protocol-1 log is rewritten in this build's protocol.
+/// protocol-1 log is rewritten in this build's protocol. `checked` is the
+/// last header whose names were decoded and validated: a frame whose names
+/// bytes equal them is as valid (the rest of a header is fixed-width
+/// integers), so a run of frames of one channel decodes one header.
 fn frame_record(
     protocol: u16,
     log_time: u64,
     publish_time: u64,
     data: Bytes,
+    checked: &mut Option<Frame>,
 ) -> Result<LogRecord, String> {
     let mut frame = Frame::from_wire(data, MAX_FRAME).map_err(|e| e.to_string())?;
     match Layout::of_protocol(protocol) {
@@ -496,8 +501,12 @@ fn frame_record(
             ))
         }
     }
-    let header = frame.header().map_err(|e| e.to_string())?;
-    header.validate().map_err(|e| e.to_string())?;
+    let known = checked.as_ref().and_then(Frame::header_names);
+    if known.is_none() || known != frame.header_names() {
+        let header = frame.header().map_err(|e| e.to_string())?;
+        header.validate().map_err(|e| e.to_string())?;
+        *checked = Some(frame.clone());
+    }
     Ok(LogRecord {
         log_time,
         publish_time,
@@ -554,6 +563,7 @@ fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
     let records = Bytes::from(records);
     let mut messages = Vec::new();
     let mut bad = Vec::new();
+    let mut checked = None;
     let mut i = 0;
     let mut at = 0usize;
     while at < records.len() {
@@ -576,6 +586,7 @@ fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
                     log_time,
                     publish_time,
                     records.slice(body_at + 22..body_end),
+                    &mut checked,
                 ) {
                     Ok(rec) => messages.push(rec),
                     Err(e) => bad.push((i, e)),
@@ -616,15 +627,31 @@ impl<R: Read + Seek> Iterator for LogReader<R> {
     }
 }
 
-/// An LZ4 frame (what MCAP's lz4 chunks hold), decompressed to at most
-/// `size` bytes and one more, so that a longer one is caught.
+/// An LZ4 frame (what MCAP's lz4 chunks hold), decompressed to exactly
+/// `size` bytes: a shorter one fails, a longer one is caught by one more
+/// read. The whole output is handed to the decoder at once, so that lz4
+/// writes the blocks straight into it (a small buffer makes it decode into
+/// its own and copy, and `read_to_end` grows and zeroes as it goes).
 fn lz4_frame(data: &[u8], size: usize) -> Result<Vec<u8>, String> {
     use std::io::Read;
-    let decoder = lz4::Decoder::new(data).map_err(|e| format!("lz4 decompression failed: {e}"))?;
-    let mut out = Vec::with_capacity(size);
-    decoder
-        .take(size as u64 + 1)
-        .read_to_end(&mut out)
-        .map_err(|e| format!("lz4 decompression failed: {e}"))?;
+    let failed = |e: std::io::Error| format!("lz4 decompression failed: {e}");
+    let mut decoder = lz4::Decoder::new(data).map_err(failed)?;
+    let mut out = vec![0u8; size];
+    let mut filled = 0;
+    while filled < size {
+        match decoder.read(&mut out[filled..]).map_err(failed)? {
+            0 => {
+                return Err(format!(
+                    "it decompresses to {filled} bytes, not the {size} it claims"
+                ))
+            }
+            n => filled += n,
+        }
+    }
+    if decoder.read(&mut [0u8; 1]).map_err(failed)? != 0 {
+        return Err(format!(
+            "it decompresses to more than the {size} bytes it claims"
+        ));
+    }
     Ok(out)
 }

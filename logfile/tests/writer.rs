@@ -6,7 +6,7 @@ use std::io::Cursor;
 use std::path::Path;
 
 use oberon_logfile::{Compression, LogReader, LogWriter, WriterOptions};
-use support::{frames, log_bytes};
+use support::{frames, log_bytes, log_bytes_with};
 
 #[test]
 fn every_frame_comes_back_exactly() {
@@ -33,13 +33,7 @@ fn every_compression_reads_back_exactly() {
             compression,
             ..WriterOptions::default()
         };
-        let mut w =
-            LogWriter::new(Cursor::new(Vec::new()), Path::new("mem.mcap"), &opts).expect("writer");
-        for (t, f) in &input {
-            w.write_frame(*t, f).expect("write");
-        }
-        let (_, out) = w.finish().expect("finish");
-        let bytes = out.into_inner();
+        let bytes = log_bytes_with(&input, &opts);
         let back: Vec<Vec<u8>> = LogReader::from_bytes(&bytes)
             .expect("reader")
             .map(|r| r.expect("undamaged").frame.as_bytes().to_vec())
@@ -206,4 +200,79 @@ fn a_dropped_writer_still_writes_its_summary() {
         .expect("a summary");
     assert_eq!(summary.stats.expect("statistics").message_count, 20);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The reader decodes one header per run of frames with the same names:
+/// a frame among them whose names differ, even by one letter and at the
+/// same length, is still checked and skipped when it breaks the grammar.
+#[test]
+fn a_bad_header_between_good_ones_of_its_channel_is_skipped_and_reported() {
+    use support::frame;
+    for compression in [Compression::Lz4, Compression::None] {
+        let input = [
+            (0, frame("HEADING", "sampler", 0, 1, 0.0)),
+            (1, frame("HEADINg", "sampler", 1, 2, 1.0)),
+            (2, frame("HEADING", "sampler", 2, 3, 2.0)),
+            (3, frame("HEADING", "Sampler", 3, 4, 3.0)),
+            (4, frame("HEADING", "sampler", 4, 5, 4.0)),
+        ];
+        let opts = WriterOptions {
+            compression,
+            ..WriterOptions::default()
+        };
+        let bytes = log_bytes_with(&input, &opts);
+        let mut reader = LogReader::from_bytes(&bytes).expect("reader");
+        let items: Vec<_> = reader.by_ref().collect();
+        let seqs: Vec<u64> = items
+            .iter()
+            .flatten()
+            .map(|r| r.frame.header().expect("header").seq)
+            .collect();
+        assert_eq!(seqs, [0, 2, 4], "{compression:?}");
+        let problems: Vec<String> = items
+            .iter()
+            .filter_map(|r| r.as_ref().err())
+            .map(|p| p.what.clone())
+            .collect();
+        assert_eq!(problems.len(), 2, "{compression:?}: {problems:?}");
+        assert!(problems[0].contains("message 2 of the chunk") && problems[0].contains("HEADINg"));
+        assert!(problems[1].contains("message 4 of the chunk") && problems[1].contains("Sampler"));
+        assert_eq!(reader.state().bad_messages, 2);
+    }
+}
+
+/// An lz4 chunk that decompresses to more or fewer bytes than its header
+/// claims is skipped as a whole, with the reason.
+#[test]
+fn an_lz4_chunk_of_the_wrong_size_is_skipped_with_the_reason() {
+    let opts = WriterOptions {
+        compression: Compression::Lz4,
+        ..WriterOptions::default()
+    };
+    let bytes = log_bytes_with(&frames(50), &opts);
+    // The chunk's compression string; the uncompressed size and CRC precede it.
+    let tag = b"\x03\x00\x00\x00lz4";
+    let at = bytes
+        .windows(tag.len())
+        .position(|w| w == tag)
+        .expect("an lz4 chunk")
+        - 12;
+    let size = u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
+    for (claim, reason) in [(size - 1, "more than"), (size + 1, "decompresses to")] {
+        let mut damaged = bytes.clone();
+        damaged[at..at + 8].copy_from_slice(&claim.to_le_bytes());
+        let mut reader = LogReader::from_bytes(&damaged).expect("reader");
+        let items: Vec<_> = reader.by_ref().collect();
+        assert_eq!(items.iter().flatten().count(), 0, "claim {claim} of {size}");
+        let problem = items
+            .iter()
+            .find_map(|r| r.as_ref().err())
+            .expect("a problem");
+        assert!(
+            problem.what.contains("chunk of") && problem.what.contains(reason),
+            "claim {claim} of {size}: {}",
+            problem.what
+        );
+        assert_eq!(reader.state().bad_chunks, 1);
+    }
 }

@@ -16,6 +16,11 @@ use crate::header::HeaderRef;
 pub const DEFAULT_MAX_FRAME: usize = 16 * 1024 * 1024;
 /// Bytes before the header: u32 length + u16 header length.
 pub const PREFIX_LEN: usize = 6;
+/// The fixed-width end of an encoded header, after its names: seq u64,
+/// stamp u64, schema u32 (protocol 2; docs/wire-protocol.md).
+pub const HEADER_TAIL: usize = 20;
+/// Where the stamp starts, counted back from the header's end.
+const STAMP_FROM_END: usize = 12;
 
 /// A protocol violation in the byte stream. "Not yet complete" is not one.
 #[derive(Debug, thiserror::Error, Clone, PartialEq, Eq)]
@@ -82,6 +87,35 @@ impl Frame {
             });
         }
         codec::borrow_decode_exact(self.header_bytes(), "header")
+    }
+
+    /// The header's names (name, source and dest as encoded), without its
+    /// fixed-width tail; `None` for a header too short to have one. Two
+    /// headers with equal names bytes decode alike but for seq, stamp and
+    /// schema: a reader that checked one need not decode the other.
+    pub fn header_names(&self) -> Option<&[u8]> {
+        let h = self.header_bytes();
+        h.len()
+            .checked_sub(HEADER_TAIL)
+            .filter(|n| *n > 0)
+            .map(|n| &h[..n])
+    }
+
+    /// Appends this frame to `out` with its header stamp set to `stamp`:
+    /// the stamp's eight bytes patched in place, the same bytes as decoding
+    /// the header and encoding it again with the new stamp. Fails on a
+    /// header too short to hold one (a control frame).
+    pub fn restamp_into(&self, out: &mut BytesMut, stamp: u64) -> Result<(), CodecError> {
+        if self.header_names().is_none() {
+            return Err(CodecError::Encode {
+                what: "header",
+                reason: "no message header to re-stamp".into(),
+            });
+        }
+        let at = out.len() + PREFIX_LEN + self.header_len() - STAMP_FROM_END;
+        out.extend_from_slice(&self.bytes);
+        out[at..at + 8].copy_from_slice(&stamp.to_le_bytes());
+        Ok(())
     }
 
     /// Wraps bytes that hold exactly one frame (no copy): the lengths are

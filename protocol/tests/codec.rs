@@ -7,7 +7,7 @@ use oberon_protocol::control::{
     Control, HandshakeError, Hello, HelloReply, Overflow, RefuseReason,
 };
 use oberon_protocol::frame::{
-    encode_message, message_frame, split_all, split_frame, Frame, FrameError,
+    encode_message, encode_message_raw, message_frame, split_all, split_frame, Frame, FrameError,
 };
 use oberon_protocol::payloads::{self, Heading, LandmarkObs, SonarPing};
 use oberon_protocol::{HeaderRef, Payload};
@@ -181,6 +181,9 @@ fn control_frames_and_replies_round_trip() {
         .map(|f| Control::decode(f).expect("dec"))
         .collect();
     assert_eq!(back, controls);
+    // A control frame has no header to re-stamp or names to compare.
+    assert!(frames[0].header_names().is_none());
+    assert!(frames[0].restamp_into(&mut BytesMut::new(), 1).is_err());
     let reply = HelloReply::Refused {
         reason: RefuseReason::NameInUse,
         message: "taken".into(),
@@ -392,6 +395,39 @@ proptest! {
         prop_assert_eq!(back, obs);
     }
 
+    /// The in-place re-stamp gives the very bytes of decoding the header
+    /// and encoding it again with the new stamp; equal names bytes mean
+    /// equal names.
+    #[test]
+    fn a_restamp_in_place_equals_a_re_encode(
+        name in name_strategy(),
+        source in process_strategy(),
+        dest in proptest::option::of(process_strategy()),
+        seq in any::<u64>(),
+        stamp in any::<u64>(),
+        schema in any::<u32>(),
+        payload in proptest::collection::vec(any::<u8>(), 0..300),
+        other in name_strategy(),
+    ) {
+        let h = HeaderRef { name: &name, source: &source, dest: dest.as_deref(), seq, stamp: seq ^ 0xabc, schema };
+        let mut wire = BytesMut::new();
+        encode_message_raw(&mut wire, &h, &payload).expect("enc");
+        let frame = Frame::from_wire(wire.freeze(), MAX).expect("frame");
+        let mut patched = BytesMut::from(&b"ahead"[..]);
+        frame.restamp_into(&mut patched, stamp).expect("restamp");
+        let mut encoded = BytesMut::from(&b"ahead"[..]);
+        encode_message_raw(&mut encoded, &HeaderRef { stamp, ..h }, &payload).expect("enc");
+        prop_assert_eq!(&patched[..], &encoded[..]);
+
+        let same = HeaderRef { seq: !seq, stamp, schema: !schema, ..h };
+        let renamed = HeaderRef { name: &other, ..h };
+        let names = |h: &HeaderRef<'_>| {
+            message_frame(h, &payload).expect("enc").header_names().expect("names").to_vec()
+        };
+        prop_assert_eq!(names(&same), names(&h));
+        prop_assert_eq!(names(&renamed) == names(&h), other == name);
+    }
+
     #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
         let mut buf = BytesMut::from(&bytes[..]);
@@ -403,6 +439,8 @@ proptest! {
             for codec in payloads::PAYLOAD_TYPES {
                 let _ = (codec.to_json)(frame.payload());
             }
+            let _ = frame.header_names();
+            let _ = frame.restamp_into(&mut BytesMut::new(), 1);
         }
         for codec in payloads::PAYLOAD_TYPES {
             let _ = (codec.to_json)(&bytes);

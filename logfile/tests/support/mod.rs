@@ -47,8 +47,13 @@ pub fn log_bytes(frames: &[(u64, Frame)], chunk_size: u64) -> Vec<u8> {
         chunk_size,
         ..WriterOptions::default()
     };
+    log_bytes_with(frames, &opts)
+}
+
+/// A whole log in memory, written with `opts`.
+pub fn log_bytes_with(frames: &[(u64, Frame)], opts: &WriterOptions) -> Vec<u8> {
     let mut w =
-        LogWriter::new(Cursor::new(Vec::new()), Path::new("mem.mcap"), &opts).expect("writer");
+        LogWriter::new(Cursor::new(Vec::new()), Path::new("mem.mcap"), opts).expect("writer");
     for (t, f) in frames {
         w.write_frame(*t, f).expect("write");
     }

@@ -98,13 +98,8 @@ fn writer(c: &mut Criterion) {
 struct Null(u64);
 
 impl Sink for Null {
-    async fn send(
-        &mut self,
-        frame: &Frame,
-        _: &HeaderRef<'_>,
-        _: Option<u64>,
-    ) -> Result<(), String> {
-        self.0 += frame.wire_len() as u64;
+    async fn send(&mut self, frames: &[Frame], _: Option<u64>) -> Result<(), String> {
+        self.0 += frames.iter().map(|f| f.wire_len() as u64).sum::<u64>();
         Ok(())
     }
 }

@@ -27,7 +27,7 @@ use oberon_protocol::payloads::{
     PlaybackClock, PlaybackCommand, PlaybackControl, PlaybackStatus, HUB_STATUS, PLAYBACK_CLOCK,
     PLAYBACK_CONTROL, PLAYBACK_STATUS,
 };
-use oberon_protocol::{Frame, HeaderRef};
+use oberon_protocol::Frame;
 use tokio::sync::mpsc;
 
 use crate::playback::{self, Clock, Command, Controls, PlayOptions, Progress, RealClock, Sink};
@@ -116,26 +116,11 @@ struct CommsSink {
 }
 
 impl Sink for CommsSink {
-    async fn send(
-        &mut self,
-        frame: &Frame,
-        header: &HeaderRef<'_>,
-        stamp: Option<u64>,
-    ) -> Result<(), String> {
-        match stamp {
-            None => self
-                .comms
-                .send_frame(frame)
-                .await
-                .map_err(|e| e.to_string()),
-            Some(stamp) => {
-                let h = HeaderRef { stamp, ..*header };
-                self.comms
-                    .send_with_header(&h, frame.payload())
-                    .await
-                    .map_err(|e| e.to_string())
-            }
-        }
+    async fn send(&mut self, frames: &[Frame], stamp: Option<u64>) -> Result<(), String> {
+        self.comms
+            .send_frames(frames, stamp)
+            .await
+            .map_err(|e| e.to_string())
     }
 }
 

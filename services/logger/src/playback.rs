@@ -7,14 +7,16 @@
 //! the first frame played and the clock then. A pause shifts `t_a` by its
 //! length, a rate change re-anchors at the log time reached, a seek
 //! re-anchors at the next frame. Rate 0 sends as fast as the sink takes
-//! frames. Commands (pause, seek, step, rate) come on a channel and take
-//! effect at once, also in the middle of a wait.
+//! frames, in batches of up to [`BATCH`] frames (or [`BATCH_BYTES`]) that
+//! share one re-stamp. Commands (pause, seek, step, rate) come on a channel
+//! and take effect at once, also in the middle of a wait (at rate 0:
+//! before the next batch).
 
 use std::future::Future;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use oberon_protocol::{Frame, HeaderRef};
+use oberon_protocol::Frame;
 use tokio::sync::mpsc;
 
 use oberon_logfile::filter::Selection;
@@ -54,6 +56,13 @@ const COARSE_MARGIN: u64 = 1_500_000;
 /// Frames between progress updates when playing as fast as possible.
 const PROGRESS_EVERY: u64 = 256;
 
+/// At rate 0, frames handed to the sink at once: one lock of the outbox
+/// and one clock read for the lot rather than per frame. At 2 M frames/s a
+/// batch is about 30 us of playing.
+pub const BATCH: usize = 64;
+/// ... or fewer, when they hold this many bytes.
+pub const BATCH_BYTES: usize = 64 * 1024;
+
 impl Clock for RealClock {
     fn now(&self) -> u64 {
         self.origin.elapsed().as_nanos() as u64
@@ -77,13 +86,13 @@ impl Clock for RealClock {
     }
 }
 
-/// Where played frames go: the frame as logged, its header (decoded once
-/// by the engine), and the new header stamp when re-stamping.
+/// Where played frames go: frames as logged, in order (one at a time at a
+/// rate, a batch at rate 0), and the new header stamp of them all when
+/// re-stamping.
 pub trait Sink {
     fn send(
         &mut self,
-        frame: &Frame,
-        header: &HeaderRef<'_>,
+        frames: &[Frame],
         stamp: Option<u64>,
     ) -> impl Future<Output = Result<(), String>>;
 }
@@ -269,6 +278,70 @@ impl Steer {
     }
 }
 
+/// Whether frames are played: not the hub's, and selected. Decided once
+/// per run of frames with equal names bytes (a flood repeats one channel),
+/// so most frames are not decoded again here: the reader checked them.
+struct Choice<'a> {
+    selection: &'a Selection,
+    /// The last frame decided on, and whether it plays.
+    last: Option<(Frame, bool)>,
+}
+
+impl Choice<'_> {
+    fn plays(&mut self, frame: &Frame) -> bool {
+        let Some(names) = frame.header_names() else {
+            return false;
+        };
+        if let Some((seen, plays)) = &self.last {
+            if seen.header_names() == Some(names) {
+                return *plays;
+            }
+        }
+        let plays = frame
+            .header()
+            .is_ok_and(|h| h.source != HUB_SOURCE && self.selection.matches(h.name, h.source));
+        self.last = Some((frame.clone(), plays));
+        plays
+    }
+}
+
+/// Frames waiting for the sink (at a rate, at most the one due now).
+#[derive(Default)]
+struct Batch {
+    frames: Vec<Frame>,
+    bytes: usize,
+}
+
+impl Batch {
+    fn push(&mut self, frame: Frame) {
+        self.bytes += frame.wire_len();
+        self.frames.push(frame);
+    }
+
+    fn is_full(&self) -> bool {
+        self.frames.len() >= BATCH || self.bytes >= BATCH_BYTES
+    }
+
+    /// Hands the frames to the sink, re-stamped with one clock read;
+    /// returns how many went.
+    async fn flush(
+        &mut self,
+        clock: &impl Clock,
+        sink: &mut impl Sink,
+        restamp: bool,
+    ) -> Result<u64, String> {
+        if self.frames.is_empty() {
+            return Ok(0);
+        }
+        let stamp = restamp.then(|| clock.wall_ns());
+        sink.send(&self.frames, stamp).await?;
+        let n = self.frames.len() as u64;
+        self.frames.clear();
+        self.bytes = 0;
+        Ok(n)
+    }
+}
+
 /// Plays the log. `open(t)` yields the records of one pass from log time
 /// `t` on (called again for each loop and each seek; earlier records it
 /// yields are skipped); `(log_start, log_end)` bound the log's time (from
@@ -331,6 +404,11 @@ where
     };
     update(&mut |p| p.duration_s = total);
     share(&steer, last, &mut unshared);
+    let mut choice = Choice {
+        selection: &opts.selection,
+        last: None,
+    };
+    let mut batch = Batch::default();
     let mut from = begin;
     'pass: loop {
         let records = open(from)?;
@@ -351,11 +429,13 @@ where
             if rec.log_time > stop {
                 break;
             }
-            let Ok(h) = rec.frame.header() else { continue };
-            if h.source == HUB_SOURCE || !opts.selection.matches(h.name, h.source) {
+            if !choice.plays(&rec.frame) {
                 continue;
             }
-            // Wait for this frame's turn, obeying commands meanwhile.
+            // Wait for this frame's turn, obeying commands meanwhile. At
+            // rate 0 the batch is empty whenever a command is applied (they
+            // are looked for before each batch), so nothing is held back
+            // by a pause or a seek.
             while steer.seek.is_none() && !steer.step {
                 let cmd = if steer.paused {
                     share(&steer, last, &mut unshared);
@@ -374,34 +454,39 @@ where
                         c = steer.next() => Some(c),
                         _ = clock.sleep_until(due) => None,
                     }
-                } else {
+                } else if batch.frames.is_empty() {
                     steer.try_next()
+                } else {
+                    None
                 };
                 let Some(cmd) = cmd else { break };
                 steer.apply(cmd, clock.now(), last, (log_start, stop));
                 share(&steer, last, &mut unshared);
             }
             if let Some(t) = steer.seek.take() {
+                unshared += batch.flush(clock, sink, opts.restamp).await?;
                 from = t;
                 last = t;
                 share(&steer, last, &mut unshared);
                 continue 'pass;
             }
-            let stamp = opts.restamp.then(|| clock.wall_ns());
-            sink.send(&rec.frame, &h, stamp).await?;
+            batch.push(rec.frame);
             played = true;
-            unshared += 1;
             last = rec.log_time;
+            if steer.rate > 0.0 || steer.step || batch.is_full() {
+                unshared += batch.flush(clock, sink, opts.restamp).await?;
+            }
             if steer.step {
                 // Stay paused; the schedule starts again from the next frame.
                 steer.step = false;
                 steer.anchor = None;
                 steer.since = clock.now();
             }
-            if steer.rate > 0.0 || unshared == PROGRESS_EVERY {
+            if steer.rate > 0.0 || unshared >= PROGRESS_EVERY {
                 share(&steer, last, &mut unshared);
             }
         }
+        unshared += batch.flush(clock, sink, opts.restamp).await?;
         share(&steer, last, &mut unshared);
         update(&mut |p| p.passes += 1);
         // Nothing selected: looping would spin.

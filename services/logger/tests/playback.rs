@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 use oberon_logfile::{LogReader, LogRecord, Problem, Selection};
 use oberon_logger::playback::Command;
 use oberon_logger::playback::{play, Clock, Controls, PlayOptions, Progress, Sink};
-use oberon_protocol::{Frame, HeaderRef};
+use oberon_protocol::Frame;
 use support::{frame, log_bytes};
 use tokio::sync::mpsc;
 
@@ -45,20 +45,13 @@ struct Recorder {
 }
 
 impl Sink for Recorder {
-    async fn send(
-        &mut self,
-        frame: &Frame,
-        header: &HeaderRef<'_>,
-        stamp: Option<u64>,
-    ) -> Result<(), String> {
-        let h = frame.header().map_err(|e| e.to_string())?;
-        assert_eq!(
-            &h, header,
-            "the engine hands the sink the frame's own header"
-        );
-        self.sent
-            .borrow_mut()
-            .push((self.clock.now(), h.source.to_owned(), h.seq, stamp));
+    async fn send(&mut self, frames: &[Frame], stamp: Option<u64>) -> Result<(), String> {
+        for frame in frames {
+            let h = frame.header().map_err(|e| e.to_string())?;
+            self.sent
+                .borrow_mut()
+                .push((self.clock.now(), h.source.to_owned(), h.seq, stamp));
+        }
         Ok(())
     }
 }
@@ -223,13 +216,8 @@ async fn start_duration_and_loop() {
     let mut n = 0;
     struct Stop<'a>(&'a mut u32);
     impl Sink for Stop<'_> {
-        async fn send(
-            &mut self,
-            _: &Frame,
-            _: &HeaderRef<'_>,
-            _: Option<u64>,
-        ) -> Result<(), String> {
-            *self.0 += 1;
+        async fn send(&mut self, frames: &[Frame], _: Option<u64>) -> Result<(), String> {
+            *self.0 += frames.len() as u32;
             if *self.0 == 9 {
                 Err("enough".into())
             } else {
@@ -421,5 +409,104 @@ async fn the_log_clock_runs_at_the_rate_and_stops_when_paused() {
         p.log_time_at(10 + 250),
         1_000,
         "paused: the log's time stands"
+    );
+}
+
+/// (clock time, seqs, stamp) of each batch handed to the sink.
+type Batches = Rc<RefCell<Vec<(u64, Vec<u64>, Option<u64>)>>>;
+
+/// Records batches; during the first one it asks for a pause, as keys or
+/// PLAYBACK_CONTROL would while the engine plays flat out.
+struct BatchRecorder {
+    clock: FakeClock,
+    batches: Batches,
+    pause: Option<mpsc::UnboundedSender<Command>>,
+}
+
+impl Sink for BatchRecorder {
+    async fn send(&mut self, frames: &[Frame], stamp: Option<u64>) -> Result<(), String> {
+        if let Some(tx) = self.pause.take() {
+            tx.send(Command::Pause).map_err(|e| e.to_string())?;
+        }
+        let seqs = frames
+            .iter()
+            .map(|f| f.header().map(|h| h.seq).map_err(|e| e.to_string()))
+            .collect::<Result<_, _>>()?;
+        self.batches
+            .borrow_mut()
+            .push((self.clock.now(), seqs, stamp));
+        Ok(())
+    }
+}
+
+#[tokio::test(flavor = "current_thread")]
+async fn rate_0_sends_batches_with_one_stamp_and_obeys_commands_between_them() {
+    use oberon_logger::playback::BATCH;
+    let n = 3 * BATCH as u64 + 5;
+    let input: Vec<_> = (0..n)
+        .map(|i| {
+            (
+                1_000_000_000 + i * 1_000,
+                frame("HEADING", "sampler", i, 1, 0.0),
+            )
+        })
+        .collect();
+    let bytes = log_bytes(&input, 2_000);
+    let local = tokio::task::LocalSet::new();
+    let batches = local
+        .run_until(async move {
+            let clock = FakeClock::default();
+            let (tx, rx) = mpsc::unbounded_channel();
+            let batches = Batches::default();
+            let mut sink = BatchRecorder {
+                clock: clock.clone(),
+                batches: batches.clone(),
+                pause: Some(tx.clone()),
+            };
+            // Runs once the engine waits, paused: 5 s pass, then it resumes.
+            let c = clock.clone();
+            let driver = tokio::task::spawn_local(async move {
+                c.now.set(c.now.get() + 5_000_000_000);
+                tx.send(Command::Resume).expect("resume");
+                std::future::pending::<()>().await;
+            });
+            let open = |_| LogReader::from_bytes(&bytes).map_err(|e| e.to_string());
+            let p = play(
+                &clock,
+                &mut sink,
+                &PlayOptions {
+                    rate: 0.0,
+                    ..PlayOptions::default()
+                },
+                (input[0].0, input[input.len() - 1].0),
+                open,
+                Controls {
+                    commands: Some(rx),
+                    paused: false,
+                    progress: Arc::default(),
+                },
+                |p| panic!("{p}"),
+            )
+            .await
+            .expect("plays");
+            driver.abort();
+            assert_eq!(p.sent, n);
+            batches.take()
+        })
+        .await;
+    let seqs: Vec<u64> = batches.iter().flat_map(|b| b.1.clone()).collect();
+    assert_eq!(seqs, (0..n).collect::<Vec<_>>(), "in order, none lost");
+    assert!(batches.iter().all(|b| b.1.len() <= BATCH));
+    assert_eq!(batches[0].1.len(), BATCH, "flat out, full batches");
+    assert!(
+        batches.iter().all(|b| b.2 == Some(7_000_000_000 + b.0)),
+        "one stamp per batch, the wall clock when it goes"
+    );
+    // The pause asked for during the first batch holds the second.
+    assert_eq!(batches[0].0, 0);
+    assert!(
+        batches[1..].iter().all(|b| b.0 == 5_000_000_000),
+        "after the first batch nothing goes until the resume: {:?}",
+        batches.iter().map(|b| b.0).collect::<Vec<_>>()
     );
 }
