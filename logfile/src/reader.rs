@@ -84,6 +84,10 @@ pub struct LogReader<R: Read + Seek> {
     pending: VecDeque<Result<LogRecord, Problem>>,
     done: bool,
     body: Vec<u8>,
+    /// Where `src` stands when known: a read that starts there needs no
+    /// seek (a seek empties a `BufReader`, which then reads its whole
+    /// buffer again for each record).
+    src_at: Option<u64>,
     state: ReadState,
 }
 
@@ -134,6 +138,7 @@ impl<R: Read + Seek> LogReader<R> {
             pending: VecDeque::new(),
             done: false,
             body: Vec::new(),
+            src_at: None,
             state: ReadState {
                 protocol: PROTOCOL_VERSION,
                 ..ReadState::default()
@@ -217,8 +222,12 @@ impl<R: Read + Seek> LogReader<R> {
     fn read_exact_at(&mut self, offset: u64, n: usize) -> std::io::Result<()> {
         self.body.clear();
         self.body.resize(n, 0);
-        self.src.seek(SeekFrom::Start(offset))?;
-        self.src.read_exact(&mut self.body)
+        if self.src_at.take() != Some(offset) {
+            self.src.seek(SeekFrom::Start(offset))?;
+        }
+        self.src.read_exact(&mut self.body)?;
+        self.src_at = Some(offset + n as u64);
+        Ok(())
     }
 
     /// Reads the op and length at `offset`, if nine bytes are there.
@@ -311,7 +320,8 @@ impl<R: Read + Seek> LogReader<R> {
                     return true;
                 } else if op == OP_MESSAGE {
                     self.loose_message(start);
-                } else if let Err(e) = crate::records::parse_record(op, &self.body) {
+                } else if let Err(e) = crate::records::check_lengths(op, &self.body) {
+                    // Its lengths are all a message index's layout has.
                     self.problem(start, format!("damaged message index skipped: {e}"));
                 }
                 self.pos = next;
@@ -422,6 +432,7 @@ impl<R: Read + Seek> LogReader<R> {
         let mut window = vec![0u8; 64 * 1024];
         while offset + 9 <= self.len {
             let n = ((self.len - offset) as usize).min(window.len());
+            self.src_at = None;
             if self.src.seek(SeekFrom::Start(offset)).is_err()
                 || self.src.read_exact(&mut window[..n]).is_err()
             {

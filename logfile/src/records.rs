@@ -101,16 +101,25 @@ impl<'a> Bounded<'a> {
                 let n = self.uint(8)?;
                 self.take(n).map(drop)
             }
-            MapStrStr | MapU16U64 | ArrayU64U64 => {
+            // Fixed-width entries fit iff the length is a multiple of
+            // theirs: no need to walk a message index's thousands.
+            MapU16U64 | ArrayU64U64 => {
+                let n = self.uint(4)?;
+                self.take(n)?;
+                let entry = if matches!(f, MapU16U64) { 10 } else { 16 };
+                match n % entry {
+                    0 => Ok(()),
+                    r => Err(format!(
+                        "an entry claims {entry} bytes but only {r} remain in its map"
+                    )),
+                }
+            }
+            MapStrStr => {
                 let n = self.uint(4)?;
                 let mut inner = Bounded {
                     rest: self.take(n)?,
                 };
-                let entry: &[Field] = match f {
-                    MapStrStr => &[Str, Str],
-                    MapU16U64 => &[U16, U64],
-                    _ => &[U64, U64],
-                };
+                let entry: &[Field] = &[Str, Str];
                 while !inner.rest.is_empty() {
                     for &e in entry {
                         inner.field(e)?;
@@ -185,5 +194,26 @@ mod tests {
         body.extend_from_slice(&100u32.to_le_bytes());
         body.extend_from_slice(b"ab");
         assert!(check_lengths(0x0C, &body).is_err());
+    }
+
+    #[test]
+    fn a_message_index_is_whole_entries_or_refused() {
+        let index = |entries: &[u8]| {
+            let mut body = 3u16.to_le_bytes().to_vec();
+            body.extend_from_slice(&(entries.len() as u32).to_le_bytes());
+            body.extend_from_slice(entries);
+            body
+        };
+        assert!(check_lengths(0x07, &index(&[7; 32])).is_ok());
+        assert!(check_lengths(0x07, &index(&[])).is_ok());
+        assert!(check_lengths(0x07, &index(&[7; 33])).is_err());
+        let mut short = index(&[7; 32]);
+        short.truncate(20);
+        assert!(check_lengths(0x07, &short).is_err());
+        // And what passes, mcap parses.
+        match parse_record(0x07, &index(&[7; 32])) {
+            Ok(Record::MessageIndex(m)) => assert_eq!((m.channel_id, m.records.len()), (3, 2)),
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -56,12 +56,13 @@ const COARSE_MARGIN: u64 = 1_500_000;
 /// Frames between progress updates when playing as fast as possible.
 const PROGRESS_EVERY: u64 = 256;
 
-/// At rate 0, frames handed to the sink at once: one lock of the outbox
-/// and one clock read for the lot rather than per frame. At 2 M frames/s a
-/// batch is about 30 us of playing.
-pub const BATCH: usize = 64;
+/// At rate 0, frames handed to the sink at once: one lock of the outbox,
+/// one clock read (they share the stamp) and, through the client's direct
+/// write, about one socket write for the lot. Bounded in bytes: at the
+/// hub's 2 M frames/s of 100 B a batch is about 0.8 ms of playing.
+pub const BATCH: usize = 4096;
 /// ... or fewer, when they hold this many bytes.
-pub const BATCH_BYTES: usize = 64 * 1024;
+pub const BATCH_BYTES: usize = 256 * 1024;
 
 impl Clock for RealClock {
     fn now(&self) -> u64 {

@@ -239,6 +239,17 @@ impl Iterator for Merged {
     type Item = Result<LogRecord, Problem>;
 
     fn next(&mut self) -> Option<Self::Item> {
+        // The last part (or the only one): its records as they come.
+        if let ([head], true) = (self.open.as_mut_slice(), self.pending.is_empty()) {
+            if let Some(rec) = head.next.take() {
+                return Some(Ok(rec));
+            }
+            let item = head.reader.next();
+            if item.is_none() {
+                self.open.clear();
+            }
+            return item;
+        }
         loop {
             if let Some(p) = self.fill() {
                 return Some(Err(p));

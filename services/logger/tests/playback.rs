@@ -412,8 +412,8 @@ async fn the_log_clock_runs_at_the_rate_and_stops_when_paused() {
     );
 }
 
-/// (clock time, seqs, stamp) of each batch handed to the sink.
-type Batches = Rc<RefCell<Vec<(u64, Vec<u64>, Option<u64>)>>>;
+/// (clock time, seqs, stamp, bytes) of each batch handed to the sink.
+type Batches = Rc<RefCell<Vec<(u64, Vec<u64>, Option<u64>, usize)>>>;
 
 /// Records batches; during the first one it asks for a pause, as keys or
 /// PLAYBACK_CONTROL would while the engine plays flat out.
@@ -432,16 +432,17 @@ impl Sink for BatchRecorder {
             .iter()
             .map(|f| f.header().map(|h| h.seq).map_err(|e| e.to_string()))
             .collect::<Result<_, _>>()?;
+        let bytes = frames.iter().map(Frame::wire_len).sum();
         self.batches
             .borrow_mut()
-            .push((self.clock.now(), seqs, stamp));
+            .push((self.clock.now(), seqs, stamp, bytes));
         Ok(())
     }
 }
 
 #[tokio::test(flavor = "current_thread")]
 async fn rate_0_sends_batches_with_one_stamp_and_obeys_commands_between_them() {
-    use oberon_logger::playback::BATCH;
+    use oberon_logger::playback::{BATCH, BATCH_BYTES};
     let n = 3 * BATCH as u64 + 5;
     let input: Vec<_> = (0..n)
         .map(|i| {
@@ -452,6 +453,7 @@ async fn rate_0_sends_batches_with_one_stamp_and_obeys_commands_between_them() {
         })
         .collect();
     let bytes = log_bytes(&input, 2_000);
+    let frame_len = input[0].1.wire_len();
     let local = tokio::task::LocalSet::new();
     let batches = local
         .run_until(async move {
@@ -496,8 +498,13 @@ async fn rate_0_sends_batches_with_one_stamp_and_obeys_commands_between_them() {
         .await;
     let seqs: Vec<u64> = batches.iter().flat_map(|b| b.1.clone()).collect();
     assert_eq!(seqs, (0..n).collect::<Vec<_>>(), "in order, none lost");
-    assert!(batches.iter().all(|b| b.1.len() <= BATCH));
-    assert_eq!(batches[0].1.len(), BATCH, "flat out, full batches");
+    assert!(batches
+        .iter()
+        .all(|b| b.1.len() <= BATCH && b.3 < BATCH_BYTES + frame_len));
+    assert!(
+        batches[0].1.len() == BATCH || batches[0].3 >= BATCH_BYTES,
+        "flat out, full batches"
+    );
     assert!(
         batches.iter().all(|b| b.2 == Some(7_000_000_000 + b.0)),
         "one stamp per batch, the wall clock when it goes"
