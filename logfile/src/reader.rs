@@ -219,13 +219,18 @@ impl<R: Read + Seek> LogReader<R> {
         self.pending.push_back(Err(Problem { offset, what }));
     }
 
+    /// Reads `n` bytes at `offset` into `body` (by `read_to_end`, which
+    /// fills the spare capacity without zeroing it first).
     fn read_exact_at(&mut self, offset: u64, n: usize) -> std::io::Result<()> {
         self.body.clear();
-        self.body.resize(n, 0);
+        self.body.reserve(n);
         if self.src_at.take() != Some(offset) {
             self.src.seek(SeekFrom::Start(offset))?;
         }
-        self.src.read_exact(&mut self.body)?;
+        let got = (&mut self.src).take(n as u64).read_to_end(&mut self.body)?;
+        if got < n {
+            return Err(std::io::ErrorKind::UnexpectedEof.into());
+        }
         self.src_at = Some(offset + n as u64);
         Ok(())
     }
@@ -346,7 +351,7 @@ impl<R: Read + Seek> LogReader<R> {
                 header.log_time,
                 header.publish_time,
                 Bytes::copy_from_slice(&data),
-                &mut None,
+                &mut Vec::new(),
             ),
             Ok(_) => Err("not a message".to_owned()),
             Err(e) => Err(e.to_string()),
@@ -405,20 +410,13 @@ impl<R: Read + Seek> LogReader<R> {
 
     fn chunk(&mut self, start: u64, len: u64) {
         let body = std::mem::take(&mut self.body);
-        let result = decode_chunk(&body, self.state.protocol);
+        let before = self.pending.len();
+        let result = decode_chunk(&body, self.state.protocol, start, &mut self.pending);
         self.body = body;
         match result {
-            Ok((records, bad)) => {
-                for (offset_in_chunk, reason) in bad {
-                    self.state.bad_messages += 1;
-                    self.problem(
-                        start,
-                        format!("message {offset_in_chunk} of the chunk skipped: {reason}"),
-                    );
-                }
-                self.pending.extend(records.into_iter().map(Ok));
-            }
+            Ok(bad) => self.state.bad_messages += bad,
             Err(reason) => {
+                self.pending.truncate(before);
                 self.state.bad_chunks += 1;
                 self.state.skipped_bytes += 9 + len;
                 self.problem(start, format!("chunk of {len} bytes skipped: {reason}"));
@@ -489,16 +487,16 @@ impl<R: Read + Seek> LogReader<R> {
 
 /// A logged frame checked: it splits as one frame and its header is valid.
 /// `data` is shared with the rest of its chunk, not copied; a frame of a
-/// protocol-1 log is rewritten in this build's protocol. `checked` is the
-/// last header whose names were decoded and validated: a frame whose names
-/// bytes equal them is as valid (the rest of a header is fixed-width
+/// protocol-1 log is rewritten in this build's protocol. `checked` holds
+/// the names bytes of the last header decoded and validated: a frame with
+/// the same names bytes is as valid (the rest of a header is fixed-width
 /// integers), so a run of frames of one channel decodes one header.
 fn frame_record(
     protocol: u16,
     log_time: u64,
     publish_time: u64,
     data: Bytes,
-    checked: &mut Option<Frame>,
+    checked: &mut Vec<u8>,
 ) -> Result<LogRecord, String> {
     let mut frame = Frame::from_wire(data, MAX_FRAME).map_err(|e| e.to_string())?;
     match Layout::of_protocol(protocol) {
@@ -512,11 +510,13 @@ fn frame_record(
             ))
         }
     }
-    let known = checked.as_ref().and_then(Frame::header_names);
-    if known.is_none() || known != frame.header_names() {
+    // Names are never empty, so an empty `checked` matches nothing.
+    let names = frame.header_names();
+    if names != Some(checked.as_slice()) {
         let header = frame.header().map_err(|e| e.to_string())?;
         header.validate().map_err(|e| e.to_string())?;
-        *checked = Some(frame.clone());
+        checked.clear();
+        checked.extend_from_slice(names.unwrap_or_default());
     }
     Ok(LogRecord {
         log_time,
@@ -525,12 +525,11 @@ fn frame_record(
     })
 }
 
-/// A chunk's good records, and (index, reason) of each damaged message.
-type ChunkContents = (Vec<LogRecord>, Vec<(usize, String)>);
-
-/// Decompresses one chunk body and cuts out its messages. A chunk that
-/// fails as a whole (length, decompression, CRC) is `Err`; single damaged
-/// frames come back in the second list with their index.
+/// Decompresses one chunk body (of the chunk record at `start`) and
+/// appends its messages to `out`, each damaged one as a problem in its
+/// place; returns how many were damaged. A chunk that fails as a whole
+/// (length, decompression, CRC, a record cut short) is `Err`, and what it
+/// appended must be dropped.
 ///
 /// The CRC is checked before any message is taken (a chunk that fails it
 /// yields nothing: its frames cannot be trusted), and every length inside
@@ -538,7 +537,12 @@ type ChunkContents = (Vec<LogRecord>, Vec<(usize, String)>);
 /// This is playback's hot path, so the records inside are cut out here
 /// rather than through mcap's general reader: the frames are slices of the
 /// one decompressed buffer.
-fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
+fn decode_chunk(
+    body: &[u8],
+    protocol: u16,
+    start: u64,
+    out: &mut VecDeque<Result<LogRecord, Problem>>,
+) -> Result<u64, String> {
     let Record::Chunk { header, data } = crate::records::parse_record(OP_CHUNK, body)? else {
         return Err("not a chunk".into());
     };
@@ -572,9 +576,15 @@ fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
         return Err("its CRC does not match its contents".into());
     }
     let records = Bytes::from(records);
-    let mut messages = Vec::new();
-    let mut bad = Vec::new();
-    let mut checked = None;
+    let mut bad = 0;
+    let mut damaged = |i: usize, reason: String| {
+        bad += 1;
+        Err(Problem {
+            offset: start,
+            what: format!("message {i} of the chunk skipped: {reason}"),
+        })
+    };
+    let mut checked = Vec::new();
     let mut i = 0;
     let mut at = 0usize;
     while at < records.len() {
@@ -587,26 +597,27 @@ fn decode_chunk(body: &[u8], protocol: u16) -> Result<ChunkContents, String> {
             i += 1;
             // channel u16, sequence u32, log time u64, publish time u64, data.
             if len < 22 {
-                bad.push((i, format!("a message record of {len} bytes is too short")));
+                out.push_back(damaged(
+                    i,
+                    format!("a message record of {len} bytes is too short"),
+                ));
             } else {
                 let m = &records[body_at..body_end];
                 let log_time = u64_le(&m[6..14]);
                 let publish_time = u64_le(&m[14..22]);
-                match frame_record(
+                let rec = frame_record(
                     protocol,
                     log_time,
                     publish_time,
                     records.slice(body_at + 22..body_end),
                     &mut checked,
-                ) {
-                    Ok(rec) => messages.push(rec),
-                    Err(e) => bad.push((i, e)),
-                }
+                );
+                out.push_back(rec.or_else(|e| damaged(i, e)));
             }
         }
         at = body_end;
     }
-    Ok((messages, bad))
+    Ok(bad)
 }
 
 /// The opcode and length of the record at the start of `rest`, if its

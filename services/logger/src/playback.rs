@@ -284,8 +284,10 @@ impl Steer {
 /// so most frames are not decoded again here: the reader checked them.
 struct Choice<'a> {
     selection: &'a Selection,
-    /// The last frame decided on, and whether it plays.
-    last: Option<(Frame, bool)>,
+    /// The names bytes last decided on (never empty once one was), and
+    /// whether they play.
+    names: Vec<u8>,
+    plays: bool,
 }
 
 impl Choice<'_> {
@@ -293,16 +295,14 @@ impl Choice<'_> {
         let Some(names) = frame.header_names() else {
             return false;
         };
-        if let Some((seen, plays)) = &self.last {
-            if seen.header_names() == Some(names) {
-                return *plays;
-            }
+        if names != self.names.as_slice() {
+            self.plays = frame
+                .header()
+                .is_ok_and(|h| h.source != HUB_SOURCE && self.selection.matches(h.name, h.source));
+            self.names.clear();
+            self.names.extend_from_slice(names);
         }
-        let plays = frame
-            .header()
-            .is_ok_and(|h| h.source != HUB_SOURCE && self.selection.matches(h.name, h.source));
-        self.last = Some((frame.clone(), plays));
-        plays
+        self.plays
     }
 }
 
@@ -407,7 +407,8 @@ where
     share(&steer, last, &mut unshared);
     let mut choice = Choice {
         selection: &opts.selection,
-        last: None,
+        names: Vec::new(),
+        plays: false,
     };
     let mut batch = Batch::default();
     let mut from = begin;
