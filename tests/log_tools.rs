@@ -582,13 +582,25 @@ async fn playback_refuses_live_sources_unless_forced_and_keeps_stamps_on_request
     // --force replays over the live sampler.
     let mut all = watcher.subscribe(&HEADING).from("sampler");
     all.ready().await;
+    let before = oberon_protocol::now_ns();
     let out = play_at_full_speed(&log, &hub.addr, &["--force", "--only", "HEAD*"]).await;
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let msg = within("a forced sampler frame", all.recv())
-        .await
-        .expect("frame")
-        .expect("decodes");
-    assert_eq!(msg.header.source, "sampler");
+    // Re-stamped to now (the default): at rate 0 a batch shares one clock
+    // read, and its frames are stamped 1 ns apart, in order.
+    let mut last = before;
+    for i in 0..20u64 {
+        let msg = within("a forced sampler frame", all.recv())
+            .await
+            .expect("frame")
+            .expect("decodes");
+        assert_eq!((msg.header.source.as_str(), msg.header.seq), ("sampler", i));
+        assert!(
+            msg.header.stamp > last && msg.header.stamp <= oberon_protocol::now_ns(),
+            "frame {i}: stamp {} not after {last} or in the future",
+            msg.header.stamp
+        );
+        last = msg.header.stamp;
+    }
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

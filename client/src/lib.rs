@@ -346,8 +346,10 @@ impl Comms {
     }
 
     /// Sends frames with the headers they have (playback: original source,
-    /// seq and payload), in order and in one go; with `stamp`, each header's
-    /// stamp is set to it. Needs a replay connection for foreign sources.
+    /// seq and payload), in order and in one go; with `stamp`, the headers
+    /// are re-stamped `stamp`, `stamp + 1` ns, ... in order, so stamps stay
+    /// strictly increasing within one clock read. Needs a replay connection
+    /// for foreign sources.
     pub async fn send_frames(
         &self,
         frames: &[Frame],
@@ -358,9 +360,9 @@ impl Comms {
             .outbox
             .push(|buf, _| {
                 let start = buf.len();
-                for frame in frames {
+                for (i, frame) in frames.iter().enumerate() {
                     let written = match stamp {
-                        Some(stamp) => frame.restamp_into(buf, stamp),
+                        Some(stamp) => frame.restamp_into(buf, stamp + i as u64),
                         None => {
                             buf.extend_from_slice(frame.as_bytes());
                             Ok(())

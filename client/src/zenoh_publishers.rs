@@ -23,7 +23,7 @@ pub struct ZenohPublishers {
     /// no allocation (a `format!` per frame was 11 % of the bridge's
     /// sending thread).
     key: String,
-    /// The last frame's domain and route bytes (`Frame::route_bytes`) and
+    /// The last frame's domain and header names (`Frame::header_names`) and
     /// its publisher: a run of frames on one key is put with one compare,
     /// no header decode, key build or hash (under callgrind the decode was
     /// ~500 and SipHash ~200 of the sending hub's ~5,900 instructions per
@@ -58,7 +58,7 @@ impl ZenohPublishers {
         domain: &str,
         frame: Frame,
     ) -> Result<(), PutError> {
-        let at = match (&self.last, frame.route_bytes()) {
+        let at = match (&self.last, frame.header_names()) {
             (Some(last), Some(route)) if last.route == route && last.domain == domain => last.at,
             _ => {
                 let h = frame
@@ -109,7 +109,7 @@ impl ZenohPublishers {
 
     /// Makes `frame`'s route the last one, reusing the buffers.
     fn remember(&mut self, domain: &str, frame: &Frame, at: usize) {
-        let Some(route) = frame.route_bytes() else {
+        let Some(route) = frame.header_names() else {
             self.last = None;
             return;
         };

@@ -78,18 +78,6 @@ impl Frame {
         self.bytes.slice(PREFIX_LEN + self.header_len()..)
     }
 
-    /// The header's encoded name, source and dest: the header less its
-    /// fixed-width tail (seq u64, stamp u64, schema u32 in protocol 2's
-    /// layout). Frames with equal route bytes have the same name, source
-    /// and dest, so a cache keyed by those checks a frame with one compare
-    /// instead of a decode. `None` for a control frame.
-    pub fn route_bytes(&self) -> Option<&[u8]> {
-        const TAIL: usize = 8 + 8 + 4;
-        let header = self.header_bytes();
-        let len = header.len().checked_sub(TAIL).filter(|&n| n > 0)?;
-        Some(&header[..len])
-    }
-
     /// Decodes the header borrowing from the frame. Fails on a control frame.
     pub fn header(&self) -> Result<HeaderRef<'_>, CodecError> {
         if self.is_control() {
@@ -102,9 +90,11 @@ impl Frame {
     }
 
     /// The header's names (name, source and dest as encoded), without its
-    /// fixed-width tail; `None` for a header too short to have one. Two
-    /// headers with equal names bytes decode alike but for seq, stamp and
-    /// schema: a reader that checked one need not decode the other.
+    /// fixed-width tail (seq, stamp, schema); `None` for a header too short
+    /// to have one (a control frame). Two headers with equal names bytes
+    /// decode alike but for seq, stamp and schema: a reader that checked one
+    /// need not decode the other, and a cache keyed by them finds a frame's
+    /// route with one compare instead of a decode.
     pub fn header_names(&self) -> Option<&[u8]> {
         let h = self.header_bytes();
         h.len()
@@ -298,11 +288,11 @@ mod tests {
     }
 
     #[test]
-    fn route_bytes_ignore_seq_stamp_and_schema_and_tell_routes_apart() {
+    fn header_names_ignore_seq_stamp_and_schema_and_tell_routes_apart() {
         let a = frame("DEPTH", "sonar", None, 1, 7);
         assert_eq!(
-            a.route_bytes(),
-            frame("DEPTH", "sonar", None, 99, 8).route_bytes()
+            a.header_names(),
+            frame("DEPTH", "sonar", None, 99, 8).header_names()
         );
         let others = [
             frame("DEPTHS", "sonar", None, 1, 7),
@@ -311,23 +301,28 @@ mod tests {
             frame("DEPTH", "sona", Some("r"), 1, 7),
         ];
         for other in &others {
-            assert_ne!(a.route_bytes(), other.route_bytes(), "{:?}", other.header());
+            assert_ne!(
+                a.header_names(),
+                other.header_names(),
+                "{:?}",
+                other.header()
+            );
         }
         assert_ne!(
-            others[2].route_bytes(),
-            frame("DEPTH", "sonar", Some("nab"), 1, 7).route_bytes()
+            others[2].header_names(),
+            frame("DEPTH", "sonar", Some("nab"), 1, 7).header_names()
         );
-        // The header decodes to what the route bytes stand for.
+        // The header decodes to what the names bytes stand for.
         let h = a.header().expect("header");
         assert_eq!((h.name, h.source, h.dest), ("DEPTH", "sonar", None));
     }
 
     #[test]
-    fn a_control_frame_has_no_route_bytes() {
+    fn a_control_frame_has_no_header_names() {
         let mut out = BytesMut::new();
         encode_control_with(&mut out, &[], &5u32).expect("encoded");
         let frame = split_all(&mut out, usize::MAX).expect("valid").remove(0);
         assert!(frame.is_control());
-        assert_eq!(frame.route_bytes(), None);
+        assert_eq!(frame.header_names(), None);
     }
 }

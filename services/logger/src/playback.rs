@@ -8,7 +8,7 @@
 //! length, a rate change re-anchors at the log time reached, a seek
 //! re-anchors at the next frame. Rate 0 sends as fast as the sink takes
 //! frames, in batches of up to [`BATCH`] frames (or [`BATCH_BYTES`]) that
-//! share one re-stamp. Commands (pause, seek, step, rate) come on a channel
+//! share one clock read (stamped 1 ns apart, in order). Commands (pause, seek, step, rate) come on a channel
 //! and take effect at once, also in the middle of a wait (at rate 0:
 //! before the next batch).
 
@@ -57,7 +57,7 @@ const COARSE_MARGIN: u64 = 1_500_000;
 const PROGRESS_EVERY: u64 = 256;
 
 /// At rate 0, frames handed to the sink at once: one lock of the outbox,
-/// one clock read (they share the stamp) and, through the client's direct
+/// one clock read (stamped 1 ns apart) and, through the client's direct
 /// write, about one socket write for the lot. Bounded in bytes: at the
 /// hub's 2 M frames/s of 100 B a batch is about 0.8 ms of playing.
 pub const BATCH: usize = 4096;
@@ -88,8 +88,8 @@ impl Clock for RealClock {
 }
 
 /// Where played frames go: frames as logged, in order (one at a time at a
-/// rate, a batch at rate 0), and the new header stamp of them all when
-/// re-stamping.
+/// rate, a batch at rate 0), and the new header stamp of the first when
+/// re-stamping (the next ones 1 ns apart).
 pub trait Sink {
     fn send(
         &mut self,
