@@ -17,6 +17,7 @@ use crate::{CommsEvent, Inner};
 use oberon_protocol::control::{Control, Hello, HelloReply};
 use oberon_protocol::frame::Frame;
 use oberon_protocol::glob::glob_match;
+use oberon_protocol::header_memo::HeaderMemo;
 
 /// A connection to the hub after its handshake, with anything the hub sent
 /// after its welcome already in the reader's buffer.
@@ -221,11 +222,17 @@ pub(crate) struct Route {
     pub group: u32,
 }
 
-/// The reader's copy of the subscription table, refreshed when it changes.
+/// The reader's copy of the subscription table, refreshed when it changes,
+/// and the routes the last header's names matched: a run of frames with
+/// one name and source (a flood, a ping-pong) is routed with one compare,
+/// no header decode and no glob match.
 #[derive(Debug, Default)]
 pub(crate) struct RouteCache {
     routes: Vec<Route>,
     version: Option<u64>,
+    memo: HeaderMemo,
+    /// Indexes in `routes` of the last header's matches.
+    matched: Vec<usize>,
 }
 
 /// Hands a received message frame to every local subscription it matches
@@ -237,25 +244,32 @@ pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame
         // Sorted by group: the routes of one inbox are neighbours.
         cache.routes.sort_by_key(|r| r.group);
         cache.version = Some(version);
+        cache.memo.forget();
     }
-    let Ok(header) = frame.header() else {
+    let Ok((header, same)) = cache.memo.header(&frame) else {
         tracing::warn!(process = %inner.opts.name, "undecodable header, frame skipped");
         return;
     };
-    let direct = header.dest.is_some();
-    let mut delivered_to = None;
-    for route in &cache.routes {
-        if delivered_to == Some(route.group) {
-            continue;
+    if !same {
+        cache.matched.clear();
+        let direct = header.dest.is_some();
+        let mut delivered_to = None;
+        for (i, route) in cache.routes.iter().enumerate() {
+            if delivered_to == Some(route.group) {
+                continue;
+            }
+            let wanted = glob_match(&route.name, header.name)
+                && (direct || glob_match(&route.source, header.source));
+            if wanted {
+                delivered_to = Some(route.group);
+                cache.matched.push(i);
+            }
         }
-        let wanted = glob_match(&route.name, header.name)
-            && (direct || glob_match(&route.source, header.source));
-        if wanted {
-            delivered_to = Some(route.group);
-            // A full subscription makes us wait: the hub then queues for
-            // us and drops the oldest, which it counts.
-            let _ = route.tx.send(frame.clone()).await;
-        }
+    }
+    for &i in &cache.matched {
+        // A full subscription makes us wait: the hub then queues for us
+        // and drops the oldest, which it counts.
+        let _ = cache.routes[i].tx.send(frame.clone()).await;
     }
 }
 

@@ -19,8 +19,9 @@ use std::sync::mpsc;
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
+use oberon_protocol::header_memo::HeaderMemo;
 use oberon_protocol::payloads::payload_codec;
-use oberon_protocol::Frame;
+use oberon_protocol::{Frame, HeaderRef};
 
 use crate::encode::{self, Statistics};
 use crate::format::{self, MESSAGE_ENCODING, META_GAP, PROFILE, SCHEMA_ENCODING};
@@ -135,6 +136,8 @@ pub struct LogWriter<W: Write + Send + 'static> {
     gap: Option<PendingGap>,
     /// The newest header stamp logged: where a gap starts.
     last_stamp: Option<u64>,
+    /// Floods repeat one header's names: decoded once.
+    memo: HeaderMemo,
 }
 
 impl<W: Write + Send + 'static> std::fmt::Debug for LogWriter<W> {
@@ -214,6 +217,7 @@ impl<W: Write + Send + 'static> LogWriter<W> {
             end,
             gap: None,
             last_stamp: None,
+            memo: HeaderMemo::default(),
         };
         w.chunk.clear();
         let mut start = mcap::MAGIC.to_vec();
@@ -398,9 +402,24 @@ impl<W: Write + Send + 'static> LogWriter<W> {
                 path: self.path.display().to_string(),
             });
         }
-        let header = frame.header().map_err(|e| LogError::BadFrame {
-            reason: e.to_string(),
-        })?;
+        // Taken out for the call, so that the header may borrow it.
+        let mut memo = std::mem::take(&mut self.memo);
+        let written = match memo.header(frame) {
+            Ok((header, _)) => self.write_message(log_time, frame, &header),
+            Err(e) => Err(LogError::BadFrame {
+                reason: e.to_string(),
+            }),
+        };
+        self.memo = memo;
+        written
+    }
+
+    fn write_message(
+        &mut self,
+        log_time: u64,
+        frame: &Frame,
+        header: &HeaderRef<'_>,
+    ) -> Result<(), LogError> {
         let channel = self.channel_id(header.name, header.source, header.schema)?;
         if let Some(gap) = &mut self.gap {
             gap.saw(header.source, header.seq);

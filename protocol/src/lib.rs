@@ -16,6 +16,7 @@ pub mod glob;
 pub mod handshake;
 pub mod header;
 mod header_codec;
+pub mod header_memo;
 pub mod names;
 pub mod payloads;
 pub mod topic;
