@@ -272,10 +272,17 @@ pub fn peek_len(buf: &[u8]) -> Option<usize> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn frame(name: &str, source: &str, dest: Option<&str>, seq: u64, schema: u32) -> Frame {
+    /// A message frame with stamp `seq * 1000` and a 3-byte payload.
+    pub(crate) fn frame(
+        name: &str,
+        source: &str,
+        dest: Option<&str>,
+        seq: u64,
+        schema: u32,
+    ) -> Frame {
         let header = HeaderRef {
             name,
             source,

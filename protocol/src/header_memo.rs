@@ -74,19 +74,7 @@ fn tail(header: &[u8]) -> (u64, u64, u32) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::message_frame;
-
-    fn frame(name: &str, source: &str, dest: Option<&str>, seq: u64, stamp: u64) -> Frame {
-        let h = HeaderRef {
-            name,
-            source,
-            dest,
-            seq,
-            stamp,
-            schema: 0x0102_0304 + seq as u32,
-        };
-        message_frame(&h, &seq).expect("frame")
-    }
+    use crate::frame::tests::frame;
 
     #[test]
     fn gives_what_a_full_decode_gives_and_says_when_the_names_repeat() {
