@@ -10,6 +10,7 @@ use std::io::{Read, Seek, SeekFrom};
 use bytes::Bytes;
 use mcap::records::Record;
 use oberon_protocol::codec::Layout;
+use oberon_protocol::header_memo::HeaderMemo;
 use oberon_protocol::upgrade::frame_from_v1;
 use oberon_protocol::{Frame, PROTOCOL_VERSION};
 
@@ -351,7 +352,7 @@ impl<R: Read + Seek> LogReader<R> {
                 header.log_time,
                 header.publish_time,
                 Bytes::copy_from_slice(&data),
-                &mut Vec::new(),
+                &mut HeaderMemo::default(),
             ),
             Ok(_) => Err("not a message".to_owned()),
             Err(e) => Err(e.to_string()),
@@ -488,15 +489,15 @@ impl<R: Read + Seek> LogReader<R> {
 /// A logged frame checked: it splits as one frame and its header is valid.
 /// `data` is shared with the rest of its chunk, not copied; a frame of a
 /// protocol-1 log is rewritten in this build's protocol. `checked` holds
-/// the names bytes of the last header decoded and validated: a frame with
-/// the same names bytes is as valid (the rest of a header is fixed-width
-/// integers), so a run of frames of one channel decodes one header.
+/// the last header decoded and validated: a frame with the same names is
+/// as valid (`HeaderMemo`), so a run of frames of one channel decodes and
+/// validates one header.
 fn frame_record(
     protocol: u16,
     log_time: u64,
     publish_time: u64,
     data: Bytes,
-    checked: &mut Vec<u8>,
+    checked: &mut HeaderMemo,
 ) -> Result<LogRecord, String> {
     let mut frame = Frame::from_wire(data, MAX_FRAME).map_err(|e| e.to_string())?;
     match Layout::of_protocol(protocol) {
@@ -510,13 +511,13 @@ fn frame_record(
             ))
         }
     }
-    // Names are never empty, so an empty `checked` matches nothing.
-    let names = frame.header_names();
-    if names != Some(checked.as_slice()) {
-        let header = frame.header().map_err(|e| e.to_string())?;
-        header.validate().map_err(|e| e.to_string())?;
-        checked.clear();
-        checked.extend_from_slice(names.unwrap_or_default());
+    let (header, same) = checked.header(&frame).map_err(|e| e.to_string())?;
+    if !same {
+        if let Err(e) = header.validate() {
+            // Not a header to vouch for the next ones.
+            checked.forget();
+            return Err(e.to_string());
+        }
     }
     Ok(LogRecord {
         log_time,
@@ -584,7 +585,7 @@ fn decode_chunk(
             what: format!("message {i} of the chunk skipped: {reason}"),
         })
     };
-    let mut checked = Vec::new();
+    let mut checked = HeaderMemo::default();
     let mut i = 0;
     let mut at = 0usize;
     while at < records.len() {

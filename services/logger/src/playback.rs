@@ -16,6 +16,7 @@ use std::future::Future;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use oberon_protocol::header_memo::HeaderMemo;
 use oberon_protocol::Frame;
 use tokio::sync::mpsc;
 
@@ -284,23 +285,18 @@ impl Steer {
 /// so most frames are not decoded again here: the reader checked them.
 struct Choice<'a> {
     selection: &'a Selection,
-    /// The names bytes last decided on (never empty once one was), and
-    /// whether they play.
-    names: Vec<u8>,
+    /// The header last decided on, and whether it plays.
+    last: HeaderMemo,
     plays: bool,
 }
 
 impl Choice<'_> {
     fn plays(&mut self, frame: &Frame) -> bool {
-        let Some(names) = frame.header_names() else {
+        let Ok((h, same)) = self.last.header(frame) else {
             return false;
         };
-        if names != self.names.as_slice() {
-            self.plays = frame
-                .header()
-                .is_ok_and(|h| h.source != HUB_SOURCE && self.selection.matches(h.name, h.source));
-            self.names.clear();
-            self.names.extend_from_slice(names);
+        if !same {
+            self.plays = h.source != HUB_SOURCE && self.selection.matches(h.name, h.source);
         }
         self.plays
     }
@@ -407,7 +403,7 @@ where
     share(&steer, last, &mut unshared);
     let mut choice = Choice {
         selection: &opts.selection,
-        names: Vec::new(),
+        last: HeaderMemo::default(),
         plays: false,
     };
     let mut batch = Batch::default();
