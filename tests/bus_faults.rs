@@ -86,6 +86,25 @@ async fn a_second_process_with_a_taken_name_is_refused() {
 }
 
 #[tokio::test]
+async fn a_closed_process_name_may_connect_again_at_once() {
+    let hub = Hub::start();
+    // close() returns once the hub has let go of the name: a reconnect
+    // right after it is never refused, however the two processes' threads
+    // are scheduled.
+    for round in 0..30 {
+        let comms = match Comms::connect(hub.opts("again")).await {
+            Ok(comms) => comms,
+            Err(e) => panic!("round {round}: the closed name was still taken: {e}"),
+        };
+        comms
+            .publish(&HEADING, &heading(round as f64))
+            .await
+            .expect("published");
+        comms.close().await;
+    }
+}
+
+#[tokio::test]
 async fn only_a_replay_connection_may_send_under_another_source() {
     let hub = Hub::start();
     let watcher = hub.client("pid").await;

@@ -518,18 +518,21 @@ impl Comms {
         matches!(connected, Ok(Ok(_)))
     }
 
-    /// Flushes what was sent (a barrier) and closes the link.
+    /// Flushes what was sent (a barrier) and closes the link. Over TCP it
+    /// returns once the hub has let go of this process's name, so the name
+    /// may connect again at once (waiting at most about 4 s in all).
     pub async fn close(self) {
         self.barrier(Duration::from_secs(2)).await;
         self.inner().outbox.close();
         let _ = self.inner().shutdown.send(true);
-        // Over zenoh the barrier means "in zenoh's queues", not "on the
-        // wire": wait for the session to close, which flushes them, so that
-        // a process exiting right after close() loses nothing.
-        if self.inner().opts.zenoh.is_some() {
-            let mut up = self.inner().connected.subscribe();
-            let _ = tokio::time::timeout(Duration::from_secs(2), up.wait_for(|up| !*up)).await;
-        }
+        // Wait for the link to end. Over zenoh the barrier means "in
+        // zenoh's queues", not "on the wire", and the session's close
+        // flushes them, so a process exiting right after close() loses
+        // nothing. Over TCP the link ends once the hub has closed its side,
+        // which it does after letting go of this process's name: the name
+        // is free again when close() returns.
+        let mut up = self.inner().connected.subscribe();
+        let _ = tokio::time::timeout(Duration::from_secs(2), up.wait_for(|up| !*up)).await;
     }
 }
 

@@ -139,14 +139,14 @@ pub(crate) async fn establish(inner: &Inner) -> Result<HubStream, ConnectError> 
 pub(crate) async fn run(inner: Arc<Inner>, stream: HubStream) -> String {
     let (stream, read_ahead) = stream.into_parts();
     let (read_half, write_half) = stream.into_split();
-    let reader = FrameReader::with_buffer(read_half, read_ahead, inner.opts.max_frame);
+    let mut reader = FrameReader::with_buffer(read_half, read_ahead, inner.opts.max_frame);
     inner.outbox.attach(write_half.direct());
     // Dropping `stop` (this future dropped) ends the writer too.
     let (stop, stopped) = oneshot::channel::<()>();
     let mut writer = tokio::spawn(write_task(inner.clone(), write_half, stopped));
     let mut finished = None;
     let read_reason = tokio::select! {
-        reason = read_loop(&inner, reader) => Some(reason),
+        reason = read_loop(&inner, &mut reader) => Some(reason),
         written = &mut writer => {
             finished = Some(written);
             None
@@ -174,8 +174,31 @@ pub(crate) async fn run(inner: Arc<Inner>, stream: HubStream) -> String {
     if inner.is_shut_down() {
         // TLS: a close_notify tells the hub this was a clean close.
         let _ = tokio::time::timeout(Duration::from_millis(200), write_half.shutdown()).await;
+        // The hub lets go of this process's name before it closes its
+        // side: once that end is read, the name is free again, so a
+        // process may close() and connect under the same name at once.
+        if read_reason.is_none() {
+            let _ = tokio::time::timeout(HUB_LETS_GO, read_until_closed(&mut reader)).await;
+        }
     }
     read_reason.unwrap_or(write_reason)
+}
+
+/// How long a clean close waits for the hub to close its side.
+const HUB_LETS_GO: Duration = Duration::from_secs(1);
+
+/// Reads and discards until the hub closes the connection (or it fails).
+async fn read_until_closed(reader: &mut FrameReader<ReadSide>) {
+    loop {
+        match reader.next_buffered() {
+            Ok(Some(_)) => continue,
+            Ok(None) => {}
+            Err(_) => return,
+        }
+        if reader.fill(HUB_LETS_GO).await.is_err() {
+            return;
+        }
+    }
 }
 
 /// Writes until the outbox closes, a write fails, this process shuts down
@@ -273,7 +296,7 @@ pub(crate) async fn dispatch(inner: &Inner, cache: &mut RouteCache, frame: Frame
     }
 }
 
-async fn read_loop(inner: &Inner, mut reader: FrameReader<ReadSide>) -> String {
+async fn read_loop(inner: &Inner, reader: &mut FrameReader<ReadSide>) -> String {
     let mut cache = RouteCache::default();
     loop {
         loop {
