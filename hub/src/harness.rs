@@ -14,6 +14,8 @@ use crate::table::LinkId;
 pub struct RouterHarness {
     router: Router,
     pub sender: LinkId,
+    /// The sender's queue: what the hub tells it (delivery errors).
+    pub sender_queue: Arc<LinkQueue>,
     pub receivers: Vec<(LinkId, Arc<LinkQueue>)>,
 }
 
@@ -37,27 +39,42 @@ impl RouterHarness {
                 .expect("unique names");
             (id, queue)
         };
-        let (sender, _) = join(source);
+        let (sender, sender_queue) = join(source);
         let receivers: Vec<_> = (0..n).map(|i| join(&format!("rx{i}"))).collect();
         let mut harness = RouterHarness {
             router,
             sender,
+            sender_queue,
             receivers,
         };
         for (id, _) in harness.receivers.clone() {
-            let mut buf = bytes::BytesMut::new();
             let sub = Control::Subscribe {
                 id: 1,
                 name: name_glob.into(),
                 source: "*".into(),
             };
-            sub.encode(&mut buf).expect("encode");
-            for frame in split_all(&mut buf, usize::MAX).expect("valid") {
-                harness.router.frames_for_harness(id, vec![frame]);
-            }
+            harness.control(id, &sub);
         }
         harness.drain();
         harness
+    }
+
+    /// Routes a control frame as if `link` had sent it.
+    pub fn control(&mut self, link: LinkId, control: &Control) {
+        let mut buf = bytes::BytesMut::new();
+        control.encode(&mut buf).expect("encode");
+        let frames = split_all(&mut buf, usize::MAX).expect("valid");
+        self.router.frames_for_harness(link, frames);
+    }
+
+    /// The receiver `link` leaves the hub.
+    #[cfg(test)]
+    pub(crate) fn leave(&mut self, link: LinkId) {
+        self.router.handle(crate::events::Event::Leave {
+            link,
+            reason: "left".into(),
+            incident: false,
+        });
     }
 
     /// Routes frames as if `sender` had sent them.
@@ -67,19 +84,21 @@ impl RouterHarness {
 
     /// Empties every receiver queue; returns the frames delivered.
     pub fn drain(&mut self) -> usize {
-        let mut total = 0;
-        let mut batch = Batch::default();
-        for (_, q) in &self.receivers {
-            while !q.is_empty() {
-                if !matches!(poll_once(q.take(&mut batch)), Some(Ok(()))) {
-                    break;
-                }
-                total += batch.frames.len();
-                batch.frames.clear();
-            }
-        }
-        total
+        self.receivers.iter().map(|(_, q)| take_all(q).len()).sum()
     }
+}
+
+/// Every frame in `queue`.
+pub fn take_all(queue: &LinkQueue) -> Vec<bytes::Bytes> {
+    let mut frames = Vec::new();
+    let mut batch = Batch::default();
+    while !queue.is_empty() {
+        if !matches!(poll_once(queue.take(&mut batch)), Some(Ok(()))) {
+            break;
+        }
+        frames.extend(batch.frames.drain(..));
+    }
+    frames
 }
 
 /// Polls a future once: a take on a non-empty queue is ready at once.
@@ -112,5 +131,85 @@ mod tests {
         h.route(vec![frame.clone(), frame]);
         // JOINED events went out before the subscriptions; only data now.
         assert_eq!(h.drain(), 6);
+    }
+
+    fn data(dest: Option<&str>, seq: u64) -> Frame {
+        let header = HeaderRef {
+            name: "DATA",
+            source: "flood",
+            dest,
+            seq,
+            stamp: 0,
+            schema: 1,
+        };
+        message_frame(&header, &1u8).expect("encode")
+    }
+
+    fn frames_in(queue: &LinkQueue) -> usize {
+        take_all(queue).len()
+    }
+
+    /// Control frames in `queue` that are delivery errors.
+    fn delivery_errors(queue: &LinkQueue) -> usize {
+        take_all(queue)
+            .into_iter()
+            .filter_map(|bytes| {
+                let mut buf = bytes::BytesMut::from(&bytes[..]);
+                split_all(&mut buf, usize::MAX).ok()?.pop()
+            })
+            .filter(|f| f.is_control())
+            .filter(|f| matches!(Control::decode(f), Ok(Control::DeliveryError { .. })))
+            .count()
+    }
+
+    #[test]
+    fn a_repeated_name_follows_subscriptions_made_and_dropped_between_frames() {
+        let mut h = RouterHarness::new("flood", 2, "NONE");
+        let (rx0, q0) = h.receivers[0].clone();
+        let (_, q1) = h.receivers[1].clone();
+        h.route(vec![data(None, 0)]);
+        assert_eq!(h.drain(), 0);
+        let sub = Control::Subscribe {
+            id: 2,
+            name: "DA*".into(),
+            source: "flo*".into(),
+        };
+        h.control(rx0, &sub);
+        h.route(vec![data(None, 1), data(None, 2)]);
+        assert_eq!((frames_in(&q0), frames_in(&q1)), (2, 0));
+        h.control(rx0, &Control::Unsubscribe { id: 2 });
+        h.route(vec![data(None, 3)]);
+        assert_eq!(h.drain(), 0);
+    }
+
+    #[test]
+    fn a_repeated_destination_that_left_gets_a_delivery_error() {
+        let mut h = RouterHarness::new("flood", 2, "NONE");
+        let (rx0, q0) = h.receivers[0].clone();
+        h.route(vec![data(Some("rx0"), 0), data(Some("rx0"), 1)]);
+        assert_eq!(frames_in(&q0), 2);
+        take_all(&h.sender_queue);
+        h.leave(rx0);
+        h.route(vec![data(Some("rx0"), 2), data(Some("rx0"), 3)]);
+        assert_eq!(delivery_errors(&h.sender_queue), 2);
+        assert_eq!(h.drain(), 0);
+    }
+
+    #[test]
+    fn a_refused_source_is_refused_on_every_repeat() {
+        let mut h = RouterHarness::new("flood", 1, "*");
+        let header = HeaderRef {
+            name: "DATA",
+            source: "someone-else",
+            dest: None,
+            seq: 0,
+            stamp: 0,
+            schema: 1,
+        };
+        let forged = message_frame(&header, &1u8).expect("encode");
+        take_all(&h.sender_queue);
+        h.route(vec![forged.clone(), forged.clone(), forged]);
+        assert_eq!(delivery_errors(&h.sender_queue), 3);
+        assert_eq!(h.drain(), 0);
     }
 }

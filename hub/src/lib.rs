@@ -19,6 +19,7 @@ mod gates;
 pub mod harness;
 mod link;
 mod queue;
+mod route_memo;
 mod router;
 mod status;
 pub mod table;

@@ -24,6 +24,7 @@ use tokio::sync::mpsc;
 use crate::events::{BridgeCommand, BridgeEnd, Event, BRIDGE_LINK};
 use crate::fasthash::FastMap;
 use crate::queue::LinkQueue;
+use crate::route_memo::{Decision, RouteMemo, Versions};
 use crate::status::{Counters, RateWindow, StatusBudget};
 use crate::table::{Filter, LinkId, RoutingTable};
 use crate::{HubConfig, ReplayRule, MIN_PING_TIMEOUT};
@@ -45,6 +46,8 @@ struct LinkState {
     /// Drops of earlier links under this name (see `Lost`), so that the
     /// status's count survives a reconnect.
     earlier_drops: u64,
+    /// What routing decided for this link's last header names.
+    route_memo: RouteMemo,
 }
 
 /// What a closed link under a name lost, kept until that name joins again.
@@ -125,6 +128,8 @@ pub(crate) struct Router {
     bridge: Option<mpsc::UnboundedSender<BridgeCommand>>,
     /// Processes on the zenoh side: name -> since.
     remote: FastMap<String, u64>,
+    /// Counts changes of `by_name` and `remote`, which routing decisions read.
+    processes_version: u64,
     /// Losses of closed links by process name, told on reconnect.
     lost: FastMap<String, Lost>,
     config: Arc<HubConfig>,
@@ -163,6 +168,7 @@ impl Router {
             touched: Vec::new(),
             bridge: None,
             remote: FastMap::default(),
+            processes_version: 0,
             lost: FastMap::default(),
             config,
         };
@@ -182,6 +188,7 @@ impl Router {
                     refused_subscriptions: 0,
                     ping_timeout: Arc::new(AtomicU64::new(0)),
                     earlier_drops: 0,
+                    route_memo: RouteMemo::default(),
                 },
             );
             router.bridge = Some(end.commands);
@@ -202,6 +209,7 @@ impl Router {
         let since = now_ns();
         tracing::info!(process = %name, "joined on the zenoh side");
         self.remote.insert(name.clone(), since);
+        self.processes_version += 1;
         let joined = HubProcessJoined {
             name,
             address: "zenoh".into(),
@@ -214,6 +222,7 @@ impl Router {
 
     fn remote_left(&mut self, name: String) {
         if self.remote.remove(&name).is_some() {
+            self.processes_version += 1;
             tracing::info!(process = %name, "left on the zenoh side");
             let left = HubProcessLeft {
                 name,
@@ -318,6 +327,7 @@ impl Router {
         tracing::info!(process = %hello.name, %address, replay = hello.replay, "joined");
         let lost = self.lost.remove(&hello.name);
         self.by_name.insert(hello.name.clone(), id);
+        self.processes_version += 1;
         self.tell_bridge(BridgeCommand::Declare(hello.name.clone()));
         self.links.insert(
             id,
@@ -333,6 +343,7 @@ impl Router {
                 refused_subscriptions: 0,
                 ping_timeout,
                 earlier_drops: lost.map_or(0, |l| l.drops),
+                route_memo: RouteMemo::default(),
             },
         );
         // First on the new link: what the last one lost untold.
@@ -352,6 +363,7 @@ impl Router {
             return;
         };
         self.by_name.remove(&state.name);
+        self.processes_version += 1;
         self.tell_bridge(BridgeCommand::Undeclare(state.name.clone()));
         self.table.remove_link(link);
         state.queue.close(reason);
@@ -449,27 +461,87 @@ impl Router {
     }
 
     /// The per-frame path: decode the header in place, check it, fan out
-    /// one shared buffer.
+    /// one shared buffer. The sender's memo keeps what was decided for its
+    /// last header names, so a repeat skips the decode, checks and lookup.
     fn route(&mut self, from: LinkId, frame: Frame) {
-        let header = match frame.header() {
+        let Some(sender) = self.links.get_mut(&from) else {
+            return;
+        };
+        let mut memo = std::mem::take(&mut sender.route_memo);
+        self.route_with(from, &frame, &mut memo);
+        if let Some(sender) = self.links.get_mut(&from) {
+            sender.route_memo = memo;
+        }
+    }
+
+    fn versions(&self) -> Versions {
+        Versions {
+            table: self.table.version(),
+            processes: self.processes_version,
+        }
+    }
+
+    fn route_with(&mut self, from: LinkId, frame: &Frame, memo: &mut RouteMemo) {
+        let now = self.versions();
+        let (header, kept) = match memo.header(frame, now) {
             Ok(h) => h,
             Err(e) => return self.close_link(from, &format!("malformed header: {e}"), true),
         };
-        if let Err(e) = header.validate() {
-            return self.close_link(from, &format!("malformed header: {e}"), true);
+        if kept.is_none() {
+            if let Err(e) = header.validate() {
+                return self.close_link(from, &format!("malformed header: {e}"), true);
+            }
         }
         let Some(sender) = self.links.get_mut(&from) else {
             return;
         };
         sender.counters.msgs_in += 1;
         sender.counters.bytes_in += frame.wire_len() as u64;
+        let decision = match kept {
+            Some(decision) => decision,
+            None => match self.decide(from, &header) {
+                Ok(decision) => {
+                    memo.keep(now, decision.clone());
+                    decision
+                }
+                Err((dest, reason)) => {
+                    let seq = header.seq;
+                    memo.forget();
+                    return self.delivery_error(from, seq, &dest, reason);
+                }
+            },
+        };
+        self.frames_routed += 1;
+        match decision {
+            Decision::To(to) => self.deliver(to, frame),
+            Decision::Nowhere => {}
+            Decision::Receivers { receivers, bridged } => {
+                for &to in receivers.iter() {
+                    if to != from {
+                        deliver(&mut self.links, &mut self.touched, to, frame);
+                    }
+                }
+                if bridged {
+                    self.deliver(BRIDGE_LINK, frame);
+                }
+            }
+        }
+    }
+
+    /// Where a valid header from `from` goes, or the delivery error's
+    /// destination and reason: the sender may not use this source, or no
+    /// process has the destination's name.
+    fn decide(&mut self, from: LinkId, header: &HeaderRef) -> Result<Decision, (String, String)> {
+        let dest_or_all = || header.dest.unwrap_or("*").to_owned();
+        let Some(sender) = self.links.get(&from) else {
+            return Ok(Decision::Nowhere);
+        };
         if header.source != sender.name && (!sender.replay || header.source == HUB_SOURCE) {
             let reason = format!(
                 "{} may not send {} as {:?}: only a replay connection sends under other names",
                 sender.name, header.name, header.source
             );
-            let dest = header.dest.unwrap_or("*").to_owned();
-            return self.delivery_error(from, header.seq, &dest, reason);
+            return Err((dest_or_all(), reason));
         }
         // The bridge carries the zenoh side's own processes: not a replay.
         if header.source != sender.name
@@ -481,38 +553,26 @@ impl Router {
                 "{} may not replay {} as {:?}: {:?} is live on this hub (start the hub with --replay live to allow it)",
                 sender.name, header.name, header.source, header.source
             );
-            let dest = header.dest.unwrap_or("*").to_owned();
-            return self.delivery_error(from, header.seq, &dest, reason);
+            return Err((dest_or_all(), reason));
         }
-        self.frames_routed += 1;
         // Frames from zenoh are delivered here and never sent back to it.
         let from_zenoh = from == BRIDGE_LINK;
         let bridged = self.bridge.is_some() && !from_zenoh;
-        match header.dest {
+        Ok(match header.dest {
             Some(dest) => match self.by_name.get(dest) {
-                Some(&to) => self.deliver(to, &frame),
-                None if from_zenoh => {} // for another hub's process
-                None if bridged && self.remote.contains_key(dest) => {
-                    self.deliver(BRIDGE_LINK, &frame)
-                }
+                Some(&to) => Decision::To(to),
+                None if from_zenoh => Decision::Nowhere, // for another hub's process
+                None if bridged && self.remote.contains_key(dest) => Decision::To(BRIDGE_LINK),
                 None => {
                     let reason = format!("no process named {dest:?} is connected");
-                    let (seq, dest) = (header.seq, dest.to_owned());
-                    self.delivery_error(from, seq, &dest, reason);
+                    return Err((dest.to_owned(), reason));
                 }
             },
-            None => {
-                let receivers = self.table.receivers(header.name, header.source);
-                for &to in receivers.iter() {
-                    if to != from {
-                        deliver(&mut self.links, &mut self.touched, to, &frame);
-                    }
-                }
-                if bridged {
-                    self.deliver(BRIDGE_LINK, &frame);
-                }
-            }
-        }
+            None => Decision::Receivers {
+                receivers: self.table.receivers(header.name, header.source),
+                bridged,
+            },
+        })
     }
 
     fn control(&mut self, from: LinkId, frame: &Frame) {

@@ -27,6 +27,9 @@ pub struct RoutingTable {
     /// name -> source -> receivers, each once.
     cache: FastMap<String, FastMap<String, Arc<[LinkId]>>>,
     cached: usize,
+    /// Counts changes of the filters: what was looked up under an older
+    /// version may be stale.
+    version: u64,
 }
 
 impl RoutingTable {
@@ -58,9 +61,14 @@ impl RoutingTable {
         self.filters.get(&link).map(Vec::as_slice).unwrap_or(&[])
     }
 
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
     fn invalidate(&mut self) {
         self.cache.clear();
         self.cached = 0;
+        self.version += 1;
     }
 
     /// Every link with a filter matching (name, source), each once, in
