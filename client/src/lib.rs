@@ -360,6 +360,9 @@ impl Comms {
             .outbox
             .push(|buf, _| {
                 let start = buf.len();
+                // Room for the batch at once: grown frame by frame, the
+                // buffer is copied at every doubling.
+                buf.reserve(frames.iter().map(Frame::wire_len).sum());
                 for (i, frame) in frames.iter().enumerate() {
                     let written = match stamp {
                         Some(stamp) => frame.restamp_into(buf, stamp + i as u64),

@@ -19,6 +19,7 @@ pub mod gap;
 pub mod import;
 pub mod index;
 pub mod info;
+mod lz4_frame;
 pub mod reader;
 pub mod records;
 pub mod recover;

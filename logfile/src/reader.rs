@@ -564,7 +564,7 @@ fn decode_chunk(
         "" => data.into_owned(),
         "zstd" => zstd::bulk::decompress(&data, size)
             .map_err(|e| format!("zstd decompression failed: {e}"))?,
-        "lz4" => lz4_frame(&data, size)?,
+        "lz4" => crate::lz4_frame::decompress(&data, size)?,
         other => return Err(format!("compression {other:?} is not supported")),
     };
     if records.len() != size {
@@ -648,33 +648,4 @@ impl<R: Read + Seek> Iterator for LogReader<R> {
             }
         }
     }
-}
-
-/// An LZ4 frame (what MCAP's lz4 chunks hold), decompressed to exactly
-/// `size` bytes: a shorter one fails, a longer one is caught by one more
-/// read. The whole output is handed to the decoder at once, so that lz4
-/// writes the blocks straight into it (a small buffer makes it decode into
-/// its own and copy, and `read_to_end` grows and zeroes as it goes).
-fn lz4_frame(data: &[u8], size: usize) -> Result<Vec<u8>, String> {
-    use std::io::Read;
-    let failed = |e: std::io::Error| format!("lz4 decompression failed: {e}");
-    let mut decoder = lz4::Decoder::new(data).map_err(failed)?;
-    let mut out = vec![0u8; size];
-    let mut filled = 0;
-    while filled < size {
-        match decoder.read(&mut out[filled..]).map_err(failed)? {
-            0 => {
-                return Err(format!(
-                    "it decompresses to {filled} bytes, not the {size} it claims"
-                ))
-            }
-            n => filled += n,
-        }
-    }
-    if decoder.read(&mut [0u8; 1]).map_err(failed)? != 0 {
-        return Err(format!(
-            "it decompresses to more than the {size} bytes it claims"
-        ));
-    }
-    Ok(out)
 }
