@@ -59,17 +59,23 @@ fn check(code: usize) -> Result<usize, String> {
 /// Decompresses one LZ4 frame to exactly `size` bytes: a frame that ends
 /// short, runs past `size` or is cut off is an error naming which.
 pub(crate) fn decompress(data: &[u8], size: usize) -> Result<Vec<u8>, String> {
-    CONTEXT.with(|slot| {
-        let mut slot = slot.borrow_mut();
-        let ctx = match slot.take() {
+    let reused = CONTEXT.try_with(|slot| {
+        let ctx = match slot.borrow_mut().take() {
             Some(ctx) => ctx,
-            None => Context::new().map_err(|e| format!("lz4 decompression failed: {e}"))?,
+            None => fresh()?,
         };
         let out = decode(&ctx, data, size)?;
         // Only a frame decoded to its end leaves the context reusable.
-        *slot = Some(ctx);
+        *slot.borrow_mut() = Some(ctx);
         Ok(out)
-    })
+    });
+    // A thread whose locals are being torn down decodes with a context of
+    // its own.
+    reused.unwrap_or_else(|_| decode(&fresh()?, data, size))
+}
+
+fn fresh() -> Result<Context, String> {
+    Context::new().map_err(|e| format!("lz4 decompression failed: {e}"))
 }
 
 fn decode(ctx: &Context, data: &[u8], size: usize) -> Result<Vec<u8>, String> {
