@@ -119,24 +119,20 @@ mod tests {
     #[test]
     fn broadcast_goes_once_to_each_receiver() {
         let mut h = RouterHarness::new("flood", 3, "DATA*");
-        let header = HeaderRef {
-            name: "DATA",
-            source: "flood",
-            dest: None,
-            seq: 0,
-            stamp: 0,
-            schema: 1,
-        };
-        let frame = message_frame(&header, &1u8).expect("encode");
+        let frame = data(None, 0);
         h.route(vec![frame.clone(), frame]);
         // JOINED events went out before the subscriptions; only data now.
         assert_eq!(h.drain(), 6);
     }
 
     fn data(dest: Option<&str>, seq: u64) -> Frame {
+        data_from("flood", dest, seq)
+    }
+
+    fn data_from(source: &str, dest: Option<&str>, seq: u64) -> Frame {
         let header = HeaderRef {
             name: "DATA",
-            source: "flood",
+            source,
             dest,
             seq,
             stamp: 0,
@@ -198,15 +194,7 @@ mod tests {
     #[test]
     fn a_refused_source_is_refused_on_every_repeat() {
         let mut h = RouterHarness::new("flood", 1, "*");
-        let header = HeaderRef {
-            name: "DATA",
-            source: "someone-else",
-            dest: None,
-            seq: 0,
-            stamp: 0,
-            schema: 1,
-        };
-        let forged = message_frame(&header, &1u8).expect("encode");
+        let forged = data_from("someone-else", None, 0);
         take_all(&h.sender_queue);
         h.route(vec![forged.clone(), forged.clone(), forged]);
         assert_eq!(delivery_errors(&h.sender_queue), 3);
